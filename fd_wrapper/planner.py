@@ -1,0 +1,147 @@
+"""Run Fast Downward (Helmert, JAIR 2006) on a domain and problem, and read its plan.
+
+The planner is the one bundled in the ``up-fast-downward`` wheel unless ``driver`` or the
+environment variable ``LESAMPLE_FAST_DOWNWARD`` names another ``fast-downward.py``.  It runs in a
+scratch directory (it writes ``output.sas`` and ``sas_plan`` into its working directory), and
+its exit code (FD's ``driver/returncodes.py``) becomes a result or a typed LesampleError.
+Nothing here knows the grocery domain: any STRIPS/ADL domain FD accepts works.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from fd_wrapper.process import run
+from lesample_cli.errors import (NoPlanError, PDDLError, PlannerError, PlannerNotFound,
+                                 PlannerOutOfMemory, PlannerTimeout, UnsolvableError)
+
+ENV_DRIVER = "LESAMPLE_FAST_DOWNWARD"
+DEFAULT_SEARCH = "astar(lmcut())"  # optimal, so action counts compare across methods
+
+# Fast Downward driver exit codes (driver/returncodes.py)
+FD_PLAN_FOUND = {0, 1, 2, 3}
+FD_UNSOLVABLE = {10, 11}
+FD_INCOMPLETE = {12, 13}
+FD_OUT_OF_MEMORY = {20, 22, 24}
+FD_OUT_OF_TIME = {21, 23}
+FD_INPUT_ERROR = {30, 31, 33, 36}
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    actions: tuple[str, ...]  # "(pick o1)" ..., lower case, as FD writes them
+    cost: int | None
+    wall: float  # seconds, the whole driver call (translate + search + start-up)
+    search_time: float | None  # seconds, as the search component reports it
+    command: tuple[str, ...]
+
+    def text(self) -> str:
+        lines = list(self.actions)
+        lines.append(f"; cost = {self.cost if self.cost is not None else len(self.actions)} "
+                     "(unit cost)")
+        return "\n".join(lines) + "\n"
+
+
+def find_driver(driver: str | None = None) -> Path:
+    """The ``fast-downward.py`` to run: the argument, then $LESAMPLE_FAST_DOWNWARD, then the
+    up-fast-downward wheel's bundled build."""
+    named = driver or os.environ.get(ENV_DRIVER)
+    if named:
+        path = Path(named)
+        if not path.is_file():
+            raise PlannerNotFound(f"Fast Downward driver not found at {path}"
+                                  + (f" (from ${ENV_DRIVER})" if not driver else ""))
+        return path
+    spec = importlib.util.find_spec("up_fast_downward")
+    if spec is None or not spec.submodule_search_locations:
+        raise PlannerNotFound("Fast Downward not found: install up-fast-downward or set "
+                              f"${ENV_DRIVER} to a fast-downward.py")
+    path = Path(list(spec.submodule_search_locations)[0]) / "downward" / "fast-downward.py"
+    if not path.is_file():
+        raise PlannerNotFound(f"the up-fast-downward package has no driver at {path}")
+    return path
+
+
+def read_plan(text: str, source: str = "plan") -> list[str]:
+    """The actions of a plan file in FD's format (one ``(action args)`` a line, ``;`` comments)."""
+    actions = []
+    for number, line in enumerate(text.splitlines(), 1):
+        line = line.strip()
+        if not line or line.startswith(";"):
+            continue
+        if not (line.startswith("(") and line.endswith(")")):
+            raise PDDLError(f"line {number}: not a plan step: {line!r}", source=source)
+        actions.append(" ".join(line.lower().split()))
+    return actions
+
+
+def _planner_message(output: str) -> str:
+    """The translator's own words on why the input was rejected, on one line."""
+    lines = [ln.strip() for ln in output.splitlines()]
+    keep = [ln for ln in lines if ln and not ln.startswith(("INFO", "Parsing...",
+            "translate exit code", "Driver aborting", "search exit code", "[t="))]
+    text = " ".join(keep)
+    text = re.sub(r"^b[\"'](.*)[\"']$", r"\1", text).replace("\\n", " ")
+    return text.strip() or "the planner rejected the input"
+
+
+def plan(domain: str | os.PathLike, problem: str | os.PathLike, *, search: str | None = None,
+         alias: str | None = None, time_limit: float | None = None,
+         memory_limit_mb: int | None = None, driver: str | None = None) -> PlanResult:
+    """Solve ``problem`` with Fast Downward; raise a LesampleError when no plan comes back."""
+    driver_path = find_driver(driver)
+    domain, problem = Path(domain).resolve(), Path(problem).resolve()
+    for path in (domain, problem):
+        if not path.is_file():
+            raise PDDLError("no such PDDL file", source=str(path))
+    with tempfile.TemporaryDirectory(prefix="lesample-fd-") as scratch:
+        argv = [sys.executable, str(driver_path)]
+        argv += ["--alias", alias] if alias else []
+        argv += [str(domain), str(problem)]
+        argv += [] if alias else ["--search", search or DEFAULT_SEARCH]
+        done = run(argv, cwd=scratch, time_limit=time_limit, memory_limit_mb=memory_limit_mb)
+        output = done.stdout + "\n" + done.stderr
+        if done.timed_out:
+            raise PlannerTimeout(f"no plan within the time limit of {time_limit} s",
+                                 source=str(problem))
+        code = done.returncode
+        plan_files = sorted(Path(scratch).glob("sas_plan*"))
+        if code in FD_PLAN_FOUND and plan_files:
+            text = plan_files[-1].read_text()
+            return PlanResult(tuple(read_plan(text, str(plan_files[-1]))), _cost(text), done.wall,
+                              _search_time(output), tuple(argv))
+    _raise_for(code, output, problem, time_limit, memory_limit_mb)
+    raise AssertionError("unreachable")
+
+
+def _raise_for(code, output: str, problem: Path, time_limit, memory_limit_mb) -> None:
+    source = str(problem)
+    if code in FD_UNSOLVABLE:
+        raise UnsolvableError("the planner proved there is no plan", source=source)
+    if code in FD_INCOMPLETE:
+        raise NoPlanError("the search ended without finding a plan", source=source)
+    if code in FD_OUT_OF_TIME:
+        raise PlannerTimeout(f"planner time limit reached ({time_limit} s)", source=source)
+    if code in FD_OUT_OF_MEMORY or code == -9:
+        raise PlannerOutOfMemory(f"planner memory limit reached ({memory_limit_mb} MB)",
+                                 source=source)
+    if code in FD_INPUT_ERROR:
+        raise PDDLError(_planner_message(output), source=source)
+    raise PlannerError(f"Fast Downward exited with code {code}: {_planner_message(output)}",
+                       source=source)
+
+
+def _cost(text: str) -> int | None:
+    match = re.search(r"; cost = (\d+)", text)
+    return int(match.group(1)) if match else None
+
+
+def _search_time(output: str) -> float | None:
+    match = re.search(r"Search time: ([0-9.]+)s", output)
+    return float(match.group(1)) if match else None

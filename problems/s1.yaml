@@ -1,0 +1,15 @@
+# Scene s1: two stacks of two: a light box on the big can, a heavy bottle on the tuna can.
+# Item positions are in the table frame (metres): x away from the robot, y to its left.
+format: lesample-scene
+version: 1
+name: s1
+box: {slots: 4}
+items:
+  - {id: o1, class: master_chef_can, support: table, xy: [0.05, -0.42]}
+  - {id: o2, class: pudding_box, support: o1}
+  - {id: o3, class: cracker_box, support: table, xy: [-0.02, 0.45]}
+  - {id: o4, class: gelatin_box, support: o3}
+  - {id: o5, class: sugar_box, support: table, xy: [0.1, -0.58]}
+  - {id: o6, class: tuna_fish_can, support: table, xy: [-0.1, -0.36]}
+  - {id: o7, class: mustard_bottle, support: o6}
+  - {id: o8, class: potted_meat_can, support: table, xy: [0.12, 0.33]}
