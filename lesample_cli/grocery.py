@@ -166,3 +166,17 @@ def read_hypothesis(problem_text: str) -> dict[str, str] | None:
                 return None
             return {str(k): str(v) for k, v in data.items()} if isinstance(data, dict) else None
     return None
+
+
+def feasible(graph: SceneGraph, heavy: Mapping[str, bool]) -> bool:
+    """Whether the goal is reachable from ``graph`` if the objects weigh as ``heavy`` says.
+
+    Exact for this domain: every heavy item needs its own floor slot, and light items need at
+    least one packed item to rest on. A method uses it to reject a hypothesis before paying
+    for a planner call that could only prove unsolvability (which exhausts the state space).
+    """
+    n_heavy = sum(1 for o in graph.objects if heavy[o])
+    if n_heavy > graph.box_slots:
+        return False
+    has_light = any(not heavy[o] for o in graph.objects)
+    return not has_light or n_heavy > 0 or any(graph.is_packed(o) for o in graph.objects)

@@ -1,0 +1,3 @@
+from lesample_cli.cli import main
+
+main()

@@ -1,0 +1,74 @@
+"""The ``lesample`` command: one module per subcommand, imported only when it runs.
+
+Errors: library code raises LesampleError (which carries its exit code); here, and only here,
+it becomes one line on stderr and the process's exit status.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+import click
+
+from lesample_cli import __version__
+from lesample_cli.errors import INTERRUPTED, LesampleError
+
+SUBCOMMANDS = {
+    "perceive": "lesample_cli.cli.perceive:perceive",
+    "sample": "lesample_cli.cli.sample:sample",
+    "plan": "lesample_cli.cli.plan:plan",
+    "execute": "lesample_cli.cli.execute:execute",
+    "loop": "lesample_cli.cli.loop:loop",
+}
+
+HELP = {
+    "perceive": "Scene to belief JSON: detect objects, inject entropy (Eq. 1).",
+    "sample": "Belief to PDDL problem: draw one scene-graph hypothesis.",
+    "plan": "Solve a PDDL problem with Fast Downward.",
+    "execute": "Run a plan on the (simulated) world, validating after every pick.",
+    "loop": "The full LESAMPLE loop (Algorithm 1) on a scene.",
+}
+
+
+def fail(message: str, code: int) -> "NoReturn":  # noqa: F821
+    click.echo(f"lesample: error: {message}", err=True)
+    sys.exit(code)
+
+
+class LazyGroup(click.Group):
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return list(SUBCOMMANDS)
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        if name not in SUBCOMMANDS:
+            return None
+        module, attr = SUBCOMMANDS[name].split(":")
+        return getattr(importlib.import_module(module), attr)
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        with formatter.section("Commands"):
+            formatter.write_dl([(name, HELP.get(name, "")) for name in SUBCOMMANDS])
+
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        except LesampleError as err:
+            fail(str(err), err.exit_code)
+        except KeyboardInterrupt:
+            fail("interrupted", INTERRUPTED)
+        except BrokenPipeError:
+            sys.exit(0)
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="lesample")
+def main() -> None:
+    """LESAMPLE: pack groceries under low-entropy perception (Adu-Bredu et al., RA-L 2021).
+
+    Each stage reads and writes files ('-' is stdin/stdout), so they compose in the shell:
+
+      lesample perceive --scene s1 --entropy 0.4 -o - | lesample sample - -o - | lesample plan - -o plan.txt
+
+    Exit codes: see the README ("Exit codes") or any subcommand's --help.
+    """

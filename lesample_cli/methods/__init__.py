@@ -1,0 +1,29 @@
+"""The planning methods, by name. A test loops over this registry, so a method added here is
+tested the day it is added.
+
+A method sees only the belief (and its own history of observations), never the world. Each
+round it returns a Decision: the hypothesis it planned for, the actions, and how many of
+them to execute before asking it again (None: all, until Validate fails).
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Callable
+
+from lesample_cli.methods.base import Decision, Method, MethodContext
+
+METHODS: dict[str, str] = {
+    "lesample": "lesample_cli.methods.lesample:LESample",
+    "ffreplan": "lesample_cli.methods.ffreplan:FFReplan",
+}
+
+
+def method(name: str) -> Callable[[MethodContext], Method]:
+    if name not in METHODS:
+        raise ValueError(f"unknown method {name!r} (known: {', '.join(METHODS)})")
+    module, attr = METHODS[name].split(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+__all__ = ["METHODS", "Decision", "Method", "MethodContext", "method"]

@@ -1,0 +1,65 @@
+"""What every method shares: its context, its decision, and the search for a solvable
+hypothesis."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Iterable, Protocol
+
+import numpy as np
+
+from lesample_cli.belief import Belief
+from lesample_cli.catalogue import Catalogue
+from lesample_cli.errors import NoPlanError, UnsolvableError
+from lesample_cli.grocery import Action, feasible
+from lesample_cli.planning import TaskPlanner
+from lesample_cli.world import Observation
+
+
+@dataclass
+class MethodContext:
+    planner: TaskPlanner
+    catalogue: Catalogue
+    rng: np.random.Generator
+    options: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Decision:
+    hypothesis: dict[str, str]
+    actions: list[Action]
+    commit: int | None = None  # execute at most this many actions, then decide again
+    rejected: int = 0  # hypotheses drawn and found infeasible before this one
+
+
+class Method(Protocol):
+    name: str
+
+    def decide(self, belief: Belief) -> Decision: ...
+
+    def update(self, belief: Belief, action: Action, observation: Observation) -> None: ...
+
+
+def plan_first_solvable(ctx: MethodContext, belief: Belief,
+                        hypotheses: Iterable[dict[str, str]], limit: int,
+                        commit: int | None = None) -> Decision:
+    """Plan for the first of ``hypotheses`` whose goal is reachable.
+
+    Infeasible hypotheses (more heavy items than box slots, or light items with nothing to
+    rest on) are rejected without a planner call; the planner's own unsolvability proof
+    catches whatever that check does not.
+    """
+    rejected = 0
+    for hypothesis in hypotheses:
+        if rejected >= limit:
+            break
+        heavy = {o: ctx.catalogue.is_heavy(c) for o, c in hypothesis.items()}
+        if not feasible(belief.graph, heavy):
+            rejected += 1
+            continue
+        try:
+            return Decision(hypothesis, ctx.planner.solve(belief.graph, hypothesis), commit,
+                            rejected)
+        except UnsolvableError:
+            rejected += 1
+    raise NoPlanError(f"no solvable hypothesis among {rejected} tried")

@@ -1,0 +1,35 @@
+"""LESAMPLE (Algorithm 1): sample a scene graph from the belief, plan for it with Fast
+Downward, execute until Validate fails, then update the belief and do it again."""
+
+from __future__ import annotations
+
+import itertools
+
+from lesample_cli.belief import Belief
+from lesample_cli.grocery import Action
+from lesample_cli.methods.base import Decision, MethodContext, plan_first_solvable
+from lesample_cli.sampling import ranked, sample
+from lesample_cli.world import Observation
+
+MAX_DRAWS = 200  # weighted draws before falling back to the most probable solvable hypotheses
+
+
+class LESample:
+    name = "lesample"
+
+    def __init__(self, ctx: MethodContext):
+        self.ctx = ctx
+
+    def decide(self, belief: Belief) -> Decision:
+        """Psi_s <- sample from B(Psi); pi <- FastDownward(Psi_s, G).
+
+        Draws are rejected while their goal is unreachable, which samples from the belief
+        conditioned on the task being solvable (the paper does not say what it does then).
+        """
+        draws = (sample(belief, self.ctx.rng) for _ in range(MAX_DRAWS))
+        fallback = ranked(belief)
+        return plan_first_solvable(self.ctx, belief, itertools.chain(draws, fallback),
+                                   limit=MAX_DRAWS + 1000)
+
+    def update(self, belief: Belief, action: Action, observation: Observation) -> None:
+        """Nothing of its own: the shared belief has already collapsed on the observation."""

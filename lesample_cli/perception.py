@@ -1,0 +1,66 @@
+"""From detections to a belief: base confidences, then entropy injection to the task's H.
+
+A *detector* looks at the world through a sensor and returns one Detection per visible object:
+its confidence vector over the catalogue's classes (normalised), its pose, and its support.
+Detectors are registered in ``DETECTORS`` by name; ``synthetic`` is a simulated detector (it
+lives in ``sim/`` because it reads the simulator's ground truth, as a sensor model must), and
+``detector`` is the trained torch model that looks at rendered images.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import Any, Callable, Protocol, Sequence
+
+import numpy as np
+
+from lesample_cli.belief import Belief, ObjectBelief
+from lesample_cli.catalogue import Catalogue
+from lesample_cli.entropy import inject
+from lesample_cli.scenegraph import BOX, SceneGraph
+
+
+@dataclass(frozen=True)
+class Detection:
+    id: str
+    confidences: tuple[float, ...]  # aligned with the catalogue's class order
+    support: str  # "table", "box", or the id of the detected object below
+    slot: int | None = None
+    pose: tuple[float, ...] | None = None
+
+
+class Detector(Protocol):
+    name: str
+
+    def detect(self, world: Any) -> list[Detection]: ...
+
+
+DETECTORS: dict[str, str] = {
+    "synthetic": "sim.synthetic:SyntheticDetector",
+    "detector": "lesample_cli.detector.model:ImageDetector",
+}
+
+
+def detector(name: str) -> Callable[..., Detector]:
+    if name not in DETECTORS:
+        raise ValueError(f"unknown perception {name!r} (known: {', '.join(DETECTORS)})")
+    module, attr = DETECTORS[name].split(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def belief_from_detections(detections: Sequence[Detection], catalogue: Catalogue,
+                           box_slots: int, entropy: float, noise: str, seed: int,
+                           provenance: dict[str, Any] | None = None) -> Belief:
+    """Normalise the confidences, inject entropy until Eq. 1 gives ``entropy``, and attach
+    the perceived structure."""
+    base = np.array([d.confidences for d in detections], dtype=float).reshape(
+        -1, len(catalogue.names))
+    probs = inject(base, entropy, noise, seed) if len(detections) else base
+    objects = tuple(ObjectBelief(d.id, tuple(float(p) for p in row), d.pose)
+                    for d, row in zip(detections, probs))
+    graph = SceneGraph({d.id: d.support for d in detections},
+                       {d.id: d.slot for d in detections if d.support == BOX and d.slot},
+                       box_slots)
+    meta = {"target_entropy": entropy, "noise": noise, "seed": seed, **(provenance or {})}
+    return Belief(catalogue.names, objects, graph, meta)

@@ -1,0 +1,64 @@
+"""Build an episode from a configuration and run it: what ``loop`` and ``bench`` share."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+import lesample_cli
+from lesample_cli.catalogue import default_catalogue
+from lesample_cli.episode import Episode, Event, PerceptionSettings
+from lesample_cli.methods import MethodContext, method
+from lesample_cli.perception import detector
+from lesample_cli.planning import PlannerOptions, TaskPlanner
+from lesample_cli.scene import load_scene, resolve
+from lesample_cli.versions import versions
+from lesample_cli.world import simulator
+
+RECORD_FORMAT = "lesample-run"
+
+
+@dataclass
+class EpisodeConfig:
+    scene: str
+    entropy: float
+    method: str = "lesample"
+    noise: str = "confuse"
+    seed: int = 0
+    sim: str = "symbolic"
+    perception: str = "synthetic"
+    timeout: float = 900.0
+    planner: PlannerOptions = field(default_factory=PlannerOptions)
+    sim_options: dict[str, Any] = field(default_factory=dict)
+    method_options: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> dict[str, Any]:
+    """Run one episode and return its record: result, configuration, seed and versions."""
+    catalogue = default_catalogue()
+    scene = load_scene(config.scene, catalogue)
+    perception_seed, method_seed = np.random.SeedSequence(config.seed).generate_state(2)
+    world = simulator(config.sim)(scene, **config.sim_options)
+    planner = TaskPlanner(config.planner, catalogue)
+    try:
+        ctx = MethodContext(planner, catalogue, np.random.default_rng(int(method_seed)),
+                            dict(config.method_options))
+        episode = Episode(world, detector(config.perception)(), method(config.method)(ctx),
+                          catalogue,
+                          PerceptionSettings(config.entropy, config.noise, int(perception_seed),
+                                             scene.box_slots),
+                          timeout=config.timeout, on_event=on_event)
+        result = episode.run(lambda: planner.calls)
+    finally:
+        planner.close()
+        world.close()
+    return {"format": RECORD_FORMAT, "version": 1, "lesample": lesample_cli.__version__,
+            "scene": scene.name, "scene_path": resolve(config.scene), "method": config.method,
+            "entropy": config.entropy, "noise": config.noise, "seed": config.seed,
+            "sim": config.sim, "perception": config.perception,
+            "result": result.to_dict(), "config": config.to_dict(), "versions": versions()}

@@ -1,0 +1,1 @@
+"""World simulators: the only code that reads a scene's ground truth."""
