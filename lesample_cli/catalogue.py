@@ -26,6 +26,7 @@ class ItemClass:
     mass: float  # kg
     rgba: tuple[float, float, float, float]
     heavy: bool
+    label_rgba: tuple[float, float, float, float] | None = None
 
     @property
     def attribute(self) -> str:
@@ -68,6 +69,7 @@ def _parse_class(entry: dict, threshold: float, source: str) -> ItemClass:
             mass=mass,
             rgba=rgba,  # type: ignore[arg-type]
             heavy=mass >= threshold,
+            label_rgba=tuple(float(v) for v in entry["label_rgba"]) if entry.get("label_rgba") else None,  # type: ignore[arg-type]
         )
     except (KeyError, TypeError, ValueError) as err:
         raise FormatError(f"{where}: missing or bad field ({err})", source=source) from None
