@@ -17,6 +17,7 @@ from typing import Any, Callable
 from lesample_cli.belief import Belief
 from lesample_cli.catalogue import Catalogue
 from lesample_cli.errors import LesampleError
+from lesample_cli.execution import validate
 from lesample_cli.grocery import goal_reached
 from lesample_cli.methods import Method
 from lesample_cli.perception import Detector, belief_from_detections
@@ -166,9 +167,8 @@ class Episode:
                 r.trace.append(step)
                 self.emit("failure", {"action": action, "observation": obs, "belief": belief})
                 break
-            valid = True
+            valid = validate(decision.hypothesis, action, obs)
             if action.is_pick and obs.picked_class is not None:
-                valid = obs.picked_class == decision.hypothesis.get(action.obj)
                 belief = belief.collapse(action.obj, obs.picked_class)
                 step.update(observed=obs.picked_class, expected=decision.hypothesis.get(action.obj),
                             valid=valid)

@@ -180,3 +180,9 @@ def feasible(graph: SceneGraph, heavy: Mapping[str, bool]) -> bool:
         return False
     has_light = any(not heavy[o] for o in graph.objects)
     return not has_light or n_heavy > 0 or any(graph.is_packed(o) for o in graph.objects)
+
+
+def hypothesis_feasible(graph: SceneGraph, hypothesis: Mapping[str, str],
+                        heavy_classes: set[str]) -> bool:
+    """``feasible`` for a hypothesis given as object id -> class."""
+    return feasible(graph, {o: c in heavy_classes for o, c in hypothesis.items()})

@@ -35,11 +35,10 @@ class TaskPlanner:
 
     def __post_init__(self) -> None:
         self._scratch = tempfile.TemporaryDirectory(prefix="lesample-plan-")
-        self._heavy = {c.name for c in self.catalogue.classes if c.heavy}
         self.domain = self.options.domain or str(domains.path("grocery.pddl"))
 
     def problem(self, graph: SceneGraph, hypothesis: dict[str, str]) -> str:
-        return problem_pddl(graph, hypothesis, self._heavy)
+        return problem_pddl(graph, hypothesis, self.catalogue.heavy_classes)
 
     def solve(self, graph: SceneGraph, hypothesis: dict[str, str]) -> list[Action]:
         """A plan to the goal if the world were as ``hypothesis`` says; raises

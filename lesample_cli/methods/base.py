@@ -11,7 +11,7 @@ import numpy as np
 from lesample_cli.belief import Belief
 from lesample_cli.catalogue import Catalogue
 from lesample_cli.errors import NoPlanError, UnsolvableError
-from lesample_cli.grocery import Action, feasible
+from lesample_cli.grocery import Action, hypothesis_feasible
 from lesample_cli.planning import TaskPlanner
 from lesample_cli.world import Observation
 
@@ -53,8 +53,7 @@ def plan_first_solvable(ctx: MethodContext, belief: Belief,
     for hypothesis in hypotheses:
         if rejected >= limit:
             break
-        heavy = {o: ctx.catalogue.is_heavy(c) for o, c in hypothesis.items()}
-        if not feasible(belief.graph, heavy):
+        if not hypothesis_feasible(belief.graph, hypothesis, ctx.catalogue.heavy_classes):
             rejected += 1
             continue
         try:

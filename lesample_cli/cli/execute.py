@@ -1,0 +1,71 @@
+"""``lesample execute``: run a plan on the true world, validating after every pick."""
+
+from __future__ import annotations
+
+import click
+
+from lesample_cli import errors
+from lesample_cli.catalogue import default_catalogue
+from lesample_cli.cli.common import EXIT_CODES_EPILOG, output_option
+from lesample_cli.errors import FormatError
+from lesample_cli.execution import execute_plan
+from lesample_cli.fileio import display_name, dump_json, read_text, write_text
+from lesample_cli.grocery import Action, read_hypothesis
+from lesample_cli.scene import dump_scene, load_scene
+from lesample_cli.world import SIMULATORS, simulator
+from fd_wrapper import read_plan
+
+
+def _actions(plan_path: str, text: str) -> list[Action]:
+    actions = []
+    for number, step in enumerate(read_plan(text, display_name(plan_path)), 1):
+        try:
+            actions.append(Action.parse(step))
+        except ValueError as err:
+            raise FormatError(f"step {number}: {err}", source=display_name(plan_path)) from None
+    return actions
+
+
+@click.command(epilog=EXIT_CODES_EPILOG)
+@click.argument("plan_path", metavar="PLAN")
+@click.option("--state", "state_path", required=True,
+              help="The true world: a scene YAML (or s1 ... s5), or a --state-out file.")
+@click.option("--sim", type=click.Choice(list(SIMULATORS)), default="symbolic",
+              show_default=True, help="The simulator that executes the plan.")
+@click.option("--problem", "problem_path", default=None,
+              help="Read the sampled hypothesis from this problem instead of the plan.")
+@output_option(help="Observation JSON ('-' for stdout).")
+@click.option("--state-out", default=None, help="Write the world after execution (scene YAML).")
+@click.option("--gui", is_flag=True, help="pybullet: open the simulator's window.")
+@click.option("--record", default=None, help="pybullet: record a video (.mp4 or .gif).")
+@click.option("--snapshot", default=None, help="pybullet: a PNG of the final box.")
+@click.option("--seed", type=int, default=0, show_default=True,
+              help="Seed of the simulator's samplers (pybullet).")
+def execute(plan_path: str, state_path: str, sim: str, problem_path: str | None, output: str,
+            state_out: str | None, gui: bool, record: str | None, snapshot: str | None,
+            seed: int) -> None:
+    """Execute PLAN on the world in --state, in order.
+
+    After every pick the observation gives the picked object's true class; execution stops at
+    the first action whose observation contradicts the sampled hypothesis (Validate is False,
+    exit 12) or that cannot be carried out in the true world (exit 13).
+
+    Example:  lesample execute plan.txt --state s1 -o observation.json --state-out next.yaml
+    """
+    text = read_text(plan_path)
+    hypothesis = read_hypothesis(read_text(problem_path) if problem_path else text)
+    catalogue = default_catalogue()
+    scene = load_scene(state_path, catalogue)
+    options = {"gui": gui, "record": record, "snapshot": snapshot, "seed": seed} \
+        if sim == "pybullet" else {}
+    world = simulator(sim)(scene, **options)
+    try:
+        report = execute_plan(world, _actions(plan_path, text), hypothesis)
+        final = world.scene()
+    finally:
+        world.close()
+    write_text(output, dump_json(report.to_dict()))
+    if state_out:
+        write_text(state_out, dump_scene(final))
+    codes = {"validation": errors.VALIDATION_FAILED, "action-failed": errors.ACTION_FAILED}
+    click.get_current_context().exit(codes.get(report.stopped, errors.SUCCESS))

@@ -1,0 +1,49 @@
+"""``lesample sample``: a belief to a PDDL problem for one hypothesis."""
+
+from __future__ import annotations
+
+import click
+import numpy as np
+
+from lesample_cli.belief import load_belief
+from lesample_cli.catalogue import default_catalogue
+from lesample_cli.cli.common import EXIT_CODES_EPILOG, output_option, seed_option
+from lesample_cli.errors import NoPlanError
+from lesample_cli.fileio import display_name, write_text
+from lesample_cli.grocery import hypothesis_feasible, problem_pddl
+from lesample_cli.sampling import ranked, sample as draw
+
+MAX_DRAWS = 1000
+
+
+@click.command(epilog=EXIT_CODES_EPILOG)
+@click.argument("belief_path", metavar="BELIEF")
+@output_option()
+@seed_option
+@click.option("--mode", type=click.Choice(["sample", "argmax"]), default="sample",
+              show_default=True,
+              help="sample: weighted draw per object (LESAMPLE); argmax: most probable class "
+                   "per object (FF-Replan).")
+def sample(belief_path: str, output: str, seed: int, mode: str) -> None:
+    """Draw one scene-graph hypothesis from BELIEF and write it as a PDDL problem.
+
+    The problem targets the shipped grocery domain; its first line carries the hypothesis
+    (';; lesample-hypothesis {...}') so that Validate can check it after execution.
+    Hypotheses whose goal is unreachable (more heavy items than box slots) are redrawn.
+
+    Example:  lesample sample belief.json --seed 3 -o problem.pddl
+    """
+    catalogue = default_catalogue()
+    belief = load_belief(belief_path, catalogue)
+    heavy = catalogue.heavy_classes
+    rng = np.random.default_rng(seed)
+    # ranked() starts with the argmax and goes on to the next most probable hypotheses.
+    candidates = ranked(belief) if mode == "argmax" else (draw(belief, rng) for _ in range(MAX_DRAWS))
+    for k, hypothesis in enumerate(candidates):
+        if k >= MAX_DRAWS:
+            break
+        if hypothesis_feasible(belief.graph, hypothesis, heavy):
+            write_text(output, problem_pddl(belief.graph, hypothesis, heavy))
+            return
+    raise NoPlanError(f"no hypothesis with a reachable goal in {MAX_DRAWS} draws",
+                      source=display_name(belief_path))

@@ -1,0 +1,101 @@
+"""The robot's head camera in pybullet: RGB, metric depth, instance masks, intrinsics, pose.
+
+Conventions: the camera frame is OpenCV's (x right, y down, z forward); ``K`` is the 3x3
+pinhole matrix and ``T_world_cam`` the 4x4 camera-to-world transform. Depth is the metric z
+along the optical axis, recovered from pybullet's non-linear depth buffer. Instance masks hold
+0 for the background and k > 0 for the k-th instance name; the names are the scene's item ids,
+which are arbitrary labels and carry no class.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim import layout
+
+NEAR, FAR = 0.05, 5.0
+
+
+@dataclass(frozen=True)
+class CameraPose:
+    eye: tuple[float, float, float]
+    target: tuple[float, float, float]
+    fov: float  # vertical field of view, degrees
+    size: tuple[int, int]  # width, height
+    up: tuple[float, float, float] = (0.0, 0.0, 1.0)
+
+
+def head_camera(size: tuple[int, int] | None = None) -> CameraPose:
+    return CameraPose(tuple(layout.HEAD_CAMERA_EYE), tuple(layout.HEAD_CAMERA_TARGET),
+                      float(layout.HEAD_CAMERA_FOV), tuple(size or layout.IMAGE_SIZE))
+
+
+def intrinsics(cam: CameraPose) -> np.ndarray:
+    width, height = cam.size
+    f = (height / 2) / math.tan(math.radians(cam.fov) / 2)
+    return np.array([[f, 0, width / 2], [0, f, height / 2], [0, 0, 1]], dtype=float)
+
+
+def cam_to_world(cam: CameraPose) -> np.ndarray:
+    eye, target, up = (np.asarray(v, dtype=float) for v in (cam.eye, cam.target, cam.up))
+    z = target - eye
+    z /= np.linalg.norm(z)
+    x = np.cross(z, up)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    pose = np.eye(4)
+    pose[:3, 0], pose[:3, 1], pose[:3, 2], pose[:3, 3] = x, y, z, eye
+    return pose
+
+
+@dataclass
+class Frame:
+    """One RGB-D image with instance masks (what an RGB-D camera and a class-agnostic
+    instance segmenter give)."""
+
+    rgb: np.ndarray  # (H, W, 3) uint8
+    depth: np.ndarray  # (H, W) float32, metres
+    instances: np.ndarray  # (H, W) int32, 0 background, k -> names[k - 1]
+    names: tuple[str, ...]
+    K: np.ndarray
+    T_world_cam: np.ndarray
+
+    def mask(self, k: int) -> np.ndarray:
+        return self.instances == k
+
+
+def render(client: int, bodies: dict[str, int], cam: CameraPose,
+           light: tuple[float, float, float] | None = None) -> Frame:
+    """Render ``cam`` with pybullet's TinyRenderer; ``bodies`` maps instance names to body ids."""
+    import pybullet as p
+
+    width, height = cam.size
+    view = p.computeViewMatrix(cam.eye, cam.target, cam.up)
+    proj = p.computeProjectionMatrixFOV(cam.fov, width / height, NEAR, FAR)
+    extra = {"lightDirection": list(light)} if light is not None else {}
+    _, _, rgba, zbuf, seg = p.getCameraImage(
+        width, height, view, proj, renderer=p.ER_TINY_RENDERER, shadow=0,
+        physicsClientId=client, **extra)
+    rgba = np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)
+    zbuf = np.asarray(zbuf, dtype=np.float32).reshape(height, width)
+    seg = np.asarray(seg, dtype=np.int64).reshape(height, width)
+    depth = (FAR * NEAR / (FAR - (FAR - NEAR) * zbuf)).astype(np.float32)
+    names = tuple(sorted(bodies))
+    instances = np.zeros((height, width), dtype=np.int32)
+    for k, name in enumerate(names, 1):
+        instances[seg == bodies[name]] = k
+    return Frame(rgba[..., :3].copy(), depth, instances, names, intrinsics(cam), cam_to_world(cam))
+
+
+def world_points(frame: Frame, mask: np.ndarray) -> np.ndarray:
+    """The (N, 3) world points of the pixels in ``mask`` (pixel centres back-projected)."""
+    v, u = np.nonzero(mask)
+    z = frame.depth[v, u].astype(float)
+    K = frame.K
+    x = (u + 0.5 - K[0, 2]) * z / K[0, 0]
+    y = (v + 0.5 - K[1, 2]) * z / K[1, 1]
+    cam = np.stack([x, y, z, np.ones_like(z)], axis=1)
+    return (cam @ frame.T_world_cam.T)[:, :3]
