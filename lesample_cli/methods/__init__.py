@@ -16,6 +16,9 @@ from lesample_cli.methods.base import Decision, Method, MethodContext
 METHODS: dict[str, str] = {
     "lesample": "lesample_cli.methods.lesample:LESample",
     "ffreplan": "lesample_cli.methods.ffreplan:FFReplan",
+    "bpstream": "lesample_cli.methods.bpstream:BPStream",
+    "pomcp-er": "lesample_cli.methods.pomcp_er:POMCPER",
+    "despot": "lesample_cli.methods.despot:DESPOT",
 }
 
 
