@@ -20,6 +20,8 @@ SUBCOMMANDS = {
     "plan": "lesample_cli.cli.plan:plan",
     "execute": "lesample_cli.cli.execute:execute",
     "loop": "lesample_cli.cli.loop:loop",
+    "bench": "lesample_cli.cli.bench:bench",
+    "report": "lesample_cli.cli.report:report",
 }
 
 HELP = {
@@ -28,6 +30,8 @@ HELP = {
     "plan": "Solve a PDDL problem with Fast Downward.",
     "execute": "Run a plan on the (simulated) world, validating after every pick.",
     "loop": "The full LESAMPLE loop (Algorithm 1) on a scene.",
+    "bench": "The paper's experiment: every method on every task, to a results file.",
+    "report": "Results file to a Markdown report with Table I and the figures.",
 }
 
 

@@ -1,0 +1,146 @@
+"""The paper's experiment (Section VIII) as a list of episodes, and a results file that
+survives interruption.
+
+Each episode is keyed by (method, scene, entropy, noise, run, seed). Its seed depends on
+everything but the method, so every method meets the same beliefs (common random numbers).
+Finished episodes are appended to a JSON-lines file one line at a time, flushed and synced;
+a rerun reads the file back, drops a torn last line, and runs only what is missing.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable
+
+from lesample_cli.errors import FileError, FormatError
+from lesample_cli.planning import PlannerOptions
+from lesample_cli.runner import EpisodeConfig
+from lesample_cli.scene import SHIPPED
+
+PAPER_METHODS = ("lesample", "ffreplan", "bpstream", "despot", "pomcp-er")
+PRESETS = {"table1": (0.3, 0.4, 0.5),  # Table I, Figs. 5-7: "H values between 0.3 and 0.5"
+           "sweep": (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)}  # Fig. 9
+PAPER_RUNS = 5
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    method: str
+    scene: str
+    entropy: float
+    noise: str
+    run: int
+    seed: int
+
+    @property
+    def key(self) -> str:
+        return f"{self.method}|{self.scene}|{self.entropy:g}|{self.noise}|{self.run}|{self.seed}"
+
+
+@dataclass
+class Protocol:
+    methods: tuple[str, ...] = PAPER_METHODS
+    scenes: tuple[str, ...] = SHIPPED
+    entropies: tuple[float, ...] = PRESETS["sweep"]
+    noises: tuple[str, ...] = ("confuse",)
+    runs: int = PAPER_RUNS
+    timeout: float = 900.0
+    sim: str = "symbolic"
+    perception: str = "synthetic"
+    planner: PlannerOptions = field(default_factory=PlannerOptions)
+    method_options: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    def episodes(self) -> list[EpisodeSpec]:
+        """Grouped by task, so that a partial run has every method on the same tasks."""
+        specs = []
+        for noise in self.noises:
+            for entropy in self.entropies:
+                for scene in self.scenes:
+                    for run in range(self.runs):
+                        seed = task_seed(scene, entropy, noise, run)
+                        specs += [EpisodeSpec(m, scene, entropy, noise, run, seed)
+                                  for m in self.methods]
+        return specs
+
+    def config(self, spec: EpisodeSpec) -> EpisodeConfig:
+        sim_options = {"seed": spec.seed} if self.sim == "pybullet" else {}
+        return EpisodeConfig(scene=spec.scene, entropy=spec.entropy, method=spec.method,
+                             noise=spec.noise, seed=spec.seed, sim=self.sim,
+                             perception=self.perception, timeout=self.timeout,
+                             planner=self.planner, sim_options=sim_options,
+                             method_options=dict(self.method_options.get(spec.method, {})))
+
+
+def task_seed(scene: str, entropy: float, noise: str, run: int) -> int:
+    """A stable seed for one task (not Python's salted hash)."""
+    return zlib.crc32(f"{scene}|{entropy:g}|{noise}|{run}".encode()) & 0x7FFFFFFF
+
+
+def run_spec(protocol: Protocol, spec: EpisodeSpec) -> dict[str, Any]:
+    """Run one episode and return its record with the bench key; an error becomes a record
+    too (so a rerun does not repeat it), with ``error`` set and no result."""
+    from lesample_cli.runner import run_episode
+
+    config = protocol.config(spec)
+    try:
+        record = run_episode(config)
+    except Exception as err:  # noqa: BLE001 - recorded, reported, never silently dropped
+        record = {"format": "lesample-run", "version": 1, "method": spec.method,
+                  "scene": spec.scene, "entropy": spec.entropy, "noise": spec.noise,
+                  "seed": spec.seed, "result": None, "config": config.to_dict(),
+                  "error": f"{type(err).__name__}: {err}"}
+    record.update(run=spec.run, key=spec.key)
+    return record
+
+
+class ResultsFile:
+    """An append-only JSON-lines file of episode records."""
+
+    def __init__(self, path: str | os.PathLike):
+        self.path = Path(path)
+
+    def load(self) -> list[dict[str, Any]]:
+        """The records so far; a torn last line (an interrupted write) is cut off."""
+        if not self.path.exists():
+            return []
+        try:
+            data = self.path.read_bytes()
+        except OSError as err:
+            raise FileError(f"cannot read: {err.strerror}", source=str(self.path)) from None
+        end = data.rfind(b"\n") + 1
+        if end < len(data):
+            with open(self.path, "r+b") as handle:
+                handle.truncate(end)
+        records = []
+        for number, line in enumerate(data[:end].decode().splitlines(), 1):
+            if not line.strip():
+                continue
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError as err:
+                raise FormatError(f"line {number}: not JSON ({err.msg})",
+                                  source=str(self.path)) from None
+            if not isinstance(record, dict) or "key" not in record:
+                raise FormatError(f"line {number}: not a bench record (no 'key')",
+                                  source=str(self.path))
+            records.append(record)
+        return records
+
+    def done(self) -> set[str]:
+        return {r["key"] for r in self.load()}
+
+    def append(self, record: dict[str, Any]) -> None:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with open(self.path, "a") as handle:
+            handle.write(json.dumps(record, sort_keys=True) + "\n")
+            handle.flush()
+            os.fsync(handle.fileno())
+
+
+def pending(protocol: Protocol, done: Iterable[str]) -> list[EpisodeSpec]:
+    finished = set(done)
+    return [s for s in protocol.episodes() if s.key not in finished]
