@@ -9,6 +9,7 @@ reached, then resource limits, then input errors, then a missing or broken plann
 from __future__ import annotations
 
 SUCCESS = 0
+INTERNAL_ERROR = 1  # a bug in lesample: LESAMPLE_DEBUG=1 shows the traceback
 USAGE = 2  # click's own code for a bad command line
 
 UNSOLVABLE = 10  # the planner proved that no plan exists
@@ -31,6 +32,7 @@ INTERRUPTED = 130  # Ctrl-C, as a shell reports SIGINT
 
 EXIT_CODES: dict[int, str] = {
     SUCCESS: "success: the plan was found / executed / the goal reached",
+    INTERNAL_ERROR: "internal error: a bug, please report it (LESAMPLE_DEBUG=1 shows the traceback)",
     USAGE: "bad command line (unknown option, missing argument)",
     UNSOLVABLE: "the planner proved the problem unsolvable",
     NO_PLAN_FOUND: "the search ended without a plan (incomplete search)",

@@ -30,7 +30,9 @@ def read_text(path: str | os.PathLike) -> str:
         raise FileError("no such file", source=str(path)) from None
     except IsADirectoryError:
         raise FileError("is a directory, expected a file", source=str(path)) from None
-    except (OSError, UnicodeDecodeError) as err:
+    except UnicodeDecodeError as err:
+        raise FileError(f"cannot read: not UTF-8 text (byte {err.start})", source=str(path)) from None
+    except OSError as err:
         raise FileError(f"cannot read: {err.strerror or err}", source=str(path)) from None
 
 

@@ -7,14 +7,16 @@ it becomes one line on stderr and the process's exit status.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 
 import click
 
 from lesample_cli import __version__
-from lesample_cli.errors import INTERRUPTED, LesampleError
+from lesample_cli.errors import INTERNAL_ERROR, INTERRUPTED, LesampleError
 
 SUBCOMMANDS = {
+    "capture": "lesample_cli.cli.capture:capture",
     "perceive": "lesample_cli.cli.perceive:perceive",
     "sample": "lesample_cli.cli.sample:sample",
     "plan": "lesample_cli.cli.plan:plan",
@@ -25,6 +27,7 @@ SUBCOMMANDS = {
 }
 
 HELP = {
+    "capture": "Render the head camera: RGB PNG plus depth/mask/camera sidecar (.npz).",
     "perceive": "Scene to belief JSON: detect objects, inject entropy (Eq. 1).",
     "sample": "Belief to PDDL problem: draw one scene-graph hypothesis.",
     "plan": "Solve a PDDL problem with Fast Downward.",
@@ -63,6 +66,13 @@ class LazyGroup(click.Group):
             fail("interrupted", INTERRUPTED)
         except BrokenPipeError:
             sys.exit(0)
+        except (click.exceptions.Exit, click.ClickException, click.Abort):
+            raise
+        except Exception as err:  # a bug: one line unless asked for the traceback
+            if os.environ.get("LESAMPLE_DEBUG"):
+                raise
+            fail(f"internal error: {type(err).__name__}: {err} (LESAMPLE_DEBUG=1 shows the "
+                 "traceback; please report it)", INTERNAL_ERROR)
 
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})

@@ -68,14 +68,15 @@ class Frame:
 
 
 def render(client: int, bodies: dict[str, int], cam: CameraPose,
-           light: tuple[float, float, float] | None = None) -> Frame:
-    """Render ``cam`` with pybullet's TinyRenderer; ``bodies`` maps instance names to body ids."""
+           light: dict | None = None) -> Frame:
+    """Render ``cam`` with pybullet's TinyRenderer; ``bodies`` maps instance names to body ids.
+    ``light`` holds getCameraImage's light keywords (lightDirection, lightColor, ...)."""
     import pybullet as p
 
     width, height = cam.size
     view = p.computeViewMatrix(cam.eye, cam.target, cam.up)
     proj = p.computeProjectionMatrixFOV(cam.fov, width / height, NEAR, FAR)
-    extra = {"lightDirection": list(light)} if light is not None else {}
+    extra = dict(light or {})
     _, _, rgba, zbuf, seg = p.getCameraImage(
         width, height, view, proj, renderer=p.ER_TINY_RENDERER, shadow=0,
         physicsClientId=client, **extra)

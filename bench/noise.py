@@ -1,0 +1,43 @@
+"""How often each noise model ranks a wrong class first, at H = 0.1 ... 0.9.
+
+Base confidences are the synthetic detector's (true class 0.97), over the 8 items of every
+shipped scene and 200 seeds each. Run:  python bench/noise.py
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from lesample_cli.catalogue import default_catalogue
+from lesample_cli.entropy import NOISE_MODELS, inject
+from lesample_cli.scene import SHIPPED, load_scene
+from sim.synthetic import SyntheticDetector
+
+ENTROPIES = (0.1, 0.3, 0.5, 0.7, 0.9)
+SEEDS = 200
+
+
+def wrong_top_rate(noise: str, entropy: float) -> float:
+    catalogue = default_catalogue()
+    detector = SyntheticDetector(catalogue)
+    wrong = total = 0
+    for name in SHIPPED:
+        scene = load_scene(name, catalogue)
+        truth = np.array([catalogue.names.index(i.cls) for i in scene.items])
+        base = np.array([d.confidences for d in detector.detect(scene)])
+        for seed in range(SEEDS):
+            wrong += int((inject(base, entropy, noise, seed).argmax(axis=1) != truth).sum())
+            total += len(truth)
+    return wrong / total
+
+
+def main() -> None:
+    print("| noise | " + " | ".join(f"H = {h}" for h in ENTROPIES) + " |")
+    print("|---|" + "---|" * len(ENTROPIES))
+    for noise in NOISE_MODELS:
+        rates = [wrong_top_rate(noise, h) for h in ENTROPIES]
+        print(f"| {noise} | " + " | ".join(f"{100 * r:.1f}%" for r in rates) + " |")
+
+
+if __name__ == "__main__":
+    main()

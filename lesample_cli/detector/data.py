@@ -1,0 +1,166 @@
+"""The project's own training and test set: random grocery clutter rendered in pybullet.
+
+Each scene is drawn from its own seed (``scene_seed(split, index, seed)``): 3 to 9 items of
+random classes on the table, stacked on one another, in the tote or lying on a side, at random
+yaw; the head camera jittered in position, aim and field of view; random light direction,
+colour and shading; the table and the tote recoloured. Every visible instance becomes one
+labelled crop. The splits draw from disjoint seed streams, so test scenes are never seen in
+training.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from lesample_cli.catalogue import Catalogue, default_catalogue
+from lesample_cli.detector import camera
+from lesample_cli.detector.crops import N_FEATURES, CROP, crops
+from sim import layout
+
+SPLITS = {"train": 1, "val": 2, "test": 3}
+COPIES = 2  # bodies per class in the pool, so a scene may hold two items of a class
+PARK = (0.0, 5.0, 0.0)
+
+
+def scene_seed(split: str, index: int, seed: int) -> np.random.SeedSequence:
+    return np.random.SeedSequence([seed, SPLITS[split], index])
+
+
+@dataclass
+class Dataset:
+    patches: np.ndarray  # (N, CROP, CROP, 4) uint8
+    features: np.ndarray  # (N, N_FEATURES) float32
+    labels: np.ndarray  # (N,) int64, index into the catalogue's class order
+    pixels: np.ndarray  # (N,) visible pixels of each instance
+
+    @staticmethod
+    def empty() -> "Dataset":
+        return Dataset(np.zeros((0, CROP, CROP, 4), np.uint8), np.zeros((0, N_FEATURES), np.float32),
+                       np.zeros(0, np.int64), np.zeros(0, np.int64))
+
+
+class ClutterStage:
+    """A pybullet client with the fixtures and a pool of item bodies, re-arranged per scene."""
+
+    def __init__(self, catalogue: Catalogue | None = None):
+        import pybullet as p
+        from sim.bodies import create_item
+        from sim.static_world import build_fixtures
+
+        self.p = p
+        self.catalogue = catalogue or default_catalogue()
+        self.client = p.connect(p.DIRECT)
+        self.fixtures = build_fixtures(self.client)
+        self.pool = [(c, create_item(self.client, self.catalogue[c], PARK))
+                     for c in self.catalogue.names for _ in range(COPIES)]
+
+    def close(self) -> None:
+        self.p.disconnect(self.client)
+
+    def _recolour(self, rng: np.random.Generator) -> None:
+        table = np.clip(np.array([0.55, 0.42, 0.30]) + rng.normal(0, 0.08, 3), 0, 1)
+        tote = np.clip(np.array([0.20, 0.45, 0.30]) + rng.normal(0, 0.08, 3), 0, 1)
+        for k, body in enumerate(self.fixtures):
+            rgb = table if k == 0 else tote
+            self.p.changeVisualShape(body, -1, rgbaColor=[*rgb, 1.0], physicsClientId=self.client)
+
+    def arrange(self, rng: np.random.Generator) -> dict[str, int]:
+        """Draw a scene; returns instance name -> body id of the items in it."""
+        self._recolour(rng)
+        for _, body in self.pool:
+            self.p.resetBasePositionAndOrientation(body, PARK, (0, 0, 0, 1),
+                                                   physicsClientId=self.client)
+        chosen = rng.choice(len(self.pool), size=int(rng.integers(3, 10)), replace=False)
+        placed: list[tuple[float, float, float, float]] = []  # x, y, top z, radius
+        bodies = {}
+        for n, k in enumerate(chosen):
+            cls, body = self.pool[k]
+            if self._place(rng, self.catalogue[cls], body, placed):
+                bodies[f"i{n}"] = body
+        return bodies
+
+    def _place(self, rng, item, body, placed) -> bool:
+        sx, sy, sz = item.size
+        quat, height, radius = self._pose(rng, item)
+        mode = rng.random()
+        if mode < 0.3 and placed:
+            x0, y0, z0, r0 = placed[int(rng.integers(len(placed)))]
+            x, y, base = x0 + rng.normal(0, 0.015), y0 + rng.normal(0, 0.015), z0
+        else:
+            xy = self._free_spot(rng, radius, placed, in_box=mode > 0.82)
+            if xy is None:
+                return False
+            (x, y), base = xy, layout.TABLE_TOP_Z + (layout.BOX_WALL if mode > 0.82 else 0.0)
+        placed.append((x, y, base + height, radius))
+        self.p.resetBasePositionAndOrientation(body, (x, y, base + height / 2), quat,
+                                               physicsClientId=self.client)
+        return True
+
+    def _pose(self, rng, item):
+        """A resting orientation: mostly largest face down, sometimes on a side; any yaw."""
+        sx, sy, sz = item.size
+        roll, height = 0.0, sz
+        extent = (sx, sy)
+        if rng.random() < 0.15:
+            roll, height, extent = math.pi / 2, sy, (sx, sz)
+        yaw = float(rng.uniform(-math.pi, math.pi))
+        quat = self.p.getQuaternionFromEuler((roll, 0.0, yaw))
+        return quat, height, 0.45 * math.hypot(*extent)
+
+    def _free_spot(self, rng, radius, placed, in_box: bool):
+        cx, cy, _ = layout.table_to_world(layout.BOX_CENTER)
+        ix, iy = (layout.BOX_OUTER[0] / 2 - 0.03, layout.BOX_OUTER[1] / 2 - 0.03)
+        for _ in range(30):
+            if in_box:
+                x, y = cx + rng.uniform(-ix, ix) * 0.7, cy + rng.uniform(-iy, iy) * 0.7
+            else:
+                x, y = layout.table_to_world((rng.uniform(-0.27, 0.27), rng.uniform(-0.75, 0.75)))[:2]
+                if abs(x - cx) < layout.BOX_OUTER[0] / 2 + radius and \
+                        abs(y - cy) < layout.BOX_OUTER[1] / 2 + radius:
+                    continue
+            if all(math.hypot(x - px, y - py) > radius + pr for px, py, _, pr in placed):
+                return x, y
+        return None
+
+
+def jittered_camera(rng: np.random.Generator) -> camera.CameraPose:
+    cam = camera.head_camera()
+    eye = np.array(cam.eye) + rng.normal(0, [0.06, 0.08, 0.06])
+    target = np.array(cam.target) + rng.normal(0, [0.08, 0.12, 0.03])
+    return camera.CameraPose(tuple(eye), tuple(target), cam.fov + float(rng.normal(0, 4)), cam.size)
+
+
+def random_light(rng: np.random.Generator) -> dict:
+    direction = rng.normal(0, 1, 3)
+    direction[2] = abs(direction[2]) + 0.5
+    return {"lightDirection": list(direction), "lightColor": list(rng.uniform(0.8, 1.0, 3)),
+            "lightAmbientCoeff": float(rng.uniform(0.4, 0.8)),
+            "lightDiffuseCoeff": float(rng.uniform(0.3, 0.7)),
+            "lightSpecularCoeff": float(rng.uniform(0.0, 0.3))}
+
+
+def render_split(split: str, n_scenes: int, seed: int, stage: ClutterStage | None = None,
+                 start: int = 0) -> Dataset:
+    """Crops of every visible item in scenes ``start .. start + n_scenes - 1`` of ``split``."""
+    own = stage is None
+    stage = stage or ClutterStage()
+    names = stage.catalogue.names
+    label_of = {body: names.index(cls) for cls, body in stage.pool}
+    out: list[tuple] = []
+    try:
+        for index in range(start, start + n_scenes):
+            rng = np.random.default_rng(scene_seed(split, index, seed))
+            bodies = stage.arrange(rng)
+            frame = camera.render(stage.client, bodies, jittered_camera(rng), random_light(rng))
+            out += [(c.patch, c.features, label_of[bodies[c.name]], c.pixels) for c in crops(frame)]
+    finally:
+        if own:
+            stage.close()
+    if not out:
+        return Dataset.empty()
+    patches, feats, labels, pixels = zip(*out)
+    return Dataset(np.stack(patches), np.stack(feats), np.array(labels, np.int64),
+                   np.array(pixels, np.int64))

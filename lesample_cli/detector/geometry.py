@@ -1,0 +1,115 @@
+"""Where each seen instance is and what it stands on, from depth alone (no classes).
+
+From the instance's world points (its mask back-projected through the depth and the camera):
+its position is the centre of the seen points' horizontal extent, at the height of their top;
+its bottom is the lowest seen point. It stands on another instance B when B shows surface
+points just below that bottom and under or beside its footprint; otherwise on the box floor
+(with the slot containing its centre, ``layout.slot_at``) when its centre is inside the tote,
+else on the table. An object resting on a fully hidden one is reported on the table or the box:
+what cannot be seen cannot be a support, and it joins the belief when it is uncovered.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lesample_cli.detector.camera import Frame, world_points
+from sim import layout
+
+LOW_PCT, TOP_PCT = 2.0, 98.0  # robust lowest / highest seen point
+STACK_BELOW = 0.035  # a support's top lies at most this far below the object's bottom ...
+STACK_ABOVE = 0.015  # ... or this far above it (depth noise, the edge of a face)
+FOOTPRINT_MARGIN = 0.02  # metres around the object's footprint where its support shows
+MIN_SUPPORT_POINTS = 6
+
+
+@dataclass(frozen=True)
+class Seen:
+    name: str
+    points: np.ndarray  # (N, 3) world
+    lo: np.ndarray  # footprint min x, y
+    hi: np.ndarray  # footprint max x, y
+    bottom: float
+    top: float
+
+    @property
+    def center(self) -> tuple[float, float, float]:
+        x, y = (self.lo + self.hi) / 2
+        return float(x), float(y), float((self.bottom + self.top) / 2)
+
+
+def seen(frame: Frame, k: int) -> Seen:
+    pts = world_points(frame, frame.mask(k))
+    lo, hi = np.percentile(pts[:, :2], LOW_PCT, axis=0), np.percentile(pts[:, :2], TOP_PCT, axis=0)
+    z_lo, z_hi = np.percentile(pts[:, 2], [LOW_PCT, TOP_PCT])
+    return Seen(frame.names[k - 1], pts, lo, hi, float(z_lo), float(z_hi))
+
+
+def _support_points(obj: Seen, other: Seen) -> int:
+    """How many of ``other``'s points lie just below ``obj``'s bottom, near its footprint."""
+    p = other.points
+    near = np.all((p[:, :2] >= obj.lo - FOOTPRINT_MARGIN) & (p[:, :2] <= obj.hi + FOOTPRINT_MARGIN),
+                  axis=1)
+    level = (p[:, 2] >= obj.bottom - STACK_BELOW) & (p[:, 2] <= obj.bottom + STACK_ABOVE)
+    return int(np.count_nonzero(near & level))
+
+
+IN_BOX_FRACTION = 0.6  # an instance is in the tote when this share of its points is
+
+
+def in_box(obj: Seen, box_xy=layout.BOX_CENTER) -> bool:
+    """Most of the instance's seen points lie inside the tote's walls, below its rim."""
+    cx, cy, _ = layout.table_to_world(tuple(box_xy))
+    hx = layout.BOX_OUTER[0] / 2 - layout.BOX_WALL
+    hy = layout.BOX_OUTER[1] / 2 - layout.BOX_WALL
+    p = obj.points
+    inside = (np.abs(p[:, 0] - cx) < hx) & (np.abs(p[:, 1] - cy) < hy)
+    return obj.bottom < layout.TABLE_TOP_Z + layout.BOX_OUTER[2] and \
+        np.count_nonzero(inside) >= IN_BOX_FRACTION * len(p)
+
+
+def _stack_candidates(objs: list[Seen]) -> list[tuple[int, str, str]]:
+    """(points, object, support) for every pair where the support shows enough surface just
+    below the object's bottom; only a lower-topped instance may carry a higher one."""
+    out = []
+    for obj in objs:
+        fixed = layout.box_floor_z() if in_box(obj) else layout.TABLE_TOP_Z
+        if obj.bottom <= fixed + STACK_ABOVE:
+            continue
+        for other in objs:
+            if other.name != obj.name and other.top < obj.top:
+                count = _support_points(obj, other)
+                if count >= MIN_SUPPORT_POINTS:
+                    out.append((count, obj.name, other.name))
+    return sorted(out, reverse=True)
+
+
+def supports(objs: list[Seen], box_slots: int) -> dict[str, tuple[str, int | None]]:
+    """Each seen instance's (support, slot), a valid scene graph: one object per support
+    (the best-supported claim wins), one object per box slot (the rest move to the nearest
+    free slot). Supports cannot form a cycle, as a support's top is below its load's."""
+    result: dict[str, tuple[str, int | None]] = {}
+    carrying: set[str] = set()
+    for _, obj, below in _stack_candidates(objs):
+        if obj not in result and below not in carrying:
+            result[obj], _ = (below, None), carrying.add(below)
+    taken: set[int] = set()
+    for obj in sorted((o for o in objs if o.name not in result), key=lambda o: o.bottom):
+        x, y, _ = obj.center
+        if not in_box(obj) or len(taken) >= box_slots:
+            result[obj.name] = ("table", None)
+            continue
+        slot = layout.slot_at(x, y, box_slots)
+        if slot is None or slot in taken:
+            slot = _nearest_slot(x, y, box_slots, taken)
+        taken.add(slot)
+        result[obj.name] = ("box", slot)
+    return result
+
+
+def _nearest_slot(x: float, y: float, box_slots: int, taken: set[int]) -> int:
+    centers = layout.slot_centers(box_slots)
+    free = [k for k in range(1, box_slots + 1) if k not in taken]
+    return min(free, key=lambda k: np.hypot(centers[k - 1][0] - x, centers[k - 1][1] - y))

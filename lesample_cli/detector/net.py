@@ -1,0 +1,107 @@
+"""The classifier: a small CNN over a 4-channel crop (RGB and the instance mask) joined with
+three metric size features, giving logits over the catalogue's classes; a temperature fitted
+on held-out renders turns them into calibrated confidences.
+
+The weights file (``torch.save`` of a plain dict, read with ``weights_only=True``) holds the
+state dict, the class names it was trained on, the crop size, the temperature and how it was
+trained.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from lesample_cli.detector.crops import CROP, N_FEATURES
+from lesample_cli.errors import FileError, FormatError
+
+SHIPPED_WEIGHTS = Path(__file__).with_name("weights.pt")
+FORMAT = "lesample-detector"
+VERSION = 1
+FEATURE_SCALE = 10.0  # metres -> the order of one
+
+
+def _block(cin: int, cout: int) -> nn.Sequential:
+    return nn.Sequential(nn.Conv2d(cin, cout, 3, padding=1, bias=False), nn.BatchNorm2d(cout),
+                         nn.ReLU(inplace=True))
+
+
+class CropNet(nn.Module):
+    def __init__(self, n_classes: int, width: int = 32):
+        super().__init__()
+        w = width
+        self.conv = nn.Sequential(_block(4, w), nn.MaxPool2d(2), _block(w, 2 * w), nn.MaxPool2d(2),
+                                  _block(2 * w, 4 * w), nn.MaxPool2d(2), _block(4 * w, 4 * w),
+                                  nn.AdaptiveAvgPool2d(1), nn.Flatten())
+        self.head = nn.Sequential(nn.Linear(4 * w + N_FEATURES, 128), nn.ReLU(inplace=True),
+                                  nn.Dropout(0.2), nn.Linear(128, n_classes))
+
+    def forward(self, patches: torch.Tensor, features: torch.Tensor) -> torch.Tensor:
+        return self.head(torch.cat([self.conv(patches), features * FEATURE_SCALE], dim=1))
+
+
+def to_tensors(patches: np.ndarray, features: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
+    """uint8 (N, CROP, CROP, 4) crops to float (N, 4, CROP, CROP) in [-1, 1], and features."""
+    x = torch.from_numpy(np.ascontiguousarray(patches)).permute(0, 3, 1, 2).float() / 127.5 - 1.0
+    return x, torch.from_numpy(np.asarray(features, dtype=np.float32))
+
+
+class Classifier:
+    """A trained CropNet with its temperature, in eval mode."""
+
+    def __init__(self, net: CropNet, classes: tuple[str, ...], temperature: float = 1.0,
+                 meta: dict[str, Any] | None = None):
+        self.net, self.classes, self.temperature = net.eval(), classes, temperature
+        self.meta = meta or {}
+
+    @torch.no_grad()
+    def probabilities(self, patches: np.ndarray, features: np.ndarray) -> np.ndarray:
+        if len(patches) == 0:
+            return np.zeros((0, len(self.classes)))
+        logits = self.net(*to_tensors(patches, features))
+        return torch.softmax(logits / self.temperature, dim=1).double().numpy()
+
+    def save_checked(self, path: str | Path) -> None:
+        """``save``, with a FileError naming the file when it cannot be written."""
+        try:
+            self.save(path)
+        except OSError as err:
+            raise FileError(f"cannot write: {err.strerror or err}", source=str(path)) from None
+
+    def save(self, path: str | Path) -> None:
+        torch.save({"format": FORMAT, "version": VERSION, "classes": list(self.classes),
+                    "crop": CROP, "temperature": float(self.temperature),
+                    "state_dict": self.net.state_dict(), "meta": self.meta}, str(path))
+
+
+def load_classifier(path: str | Path | None = None,
+                    classes: tuple[str, ...] | None = None) -> Classifier:
+    """Read a weights file (the shipped one when ``path`` is None); FileError / FormatError
+    name the file when it is missing, not a weights file, or does not fit the catalogue."""
+    source = str(path or SHIPPED_WEIGHTS)
+    if not Path(source).is_file():
+        raise FileError("no such weights file", source=source)
+    try:
+        data = torch.load(source, map_location="cpu", weights_only=True)
+    except Exception as err:  # torch raises many kinds for a corrupt file
+        raise FormatError(f"not a torch weights file ({type(err).__name__})", source=source) from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT or data.get("version") != VERSION:
+        raise FormatError(f"not a lesample detector weights file (format {FORMAT} v{VERSION})",
+                          source=source)
+    names = tuple(data.get("classes") or ())
+    if classes is not None and names != tuple(classes):
+        raise FormatError(f"weights are for classes {list(names)}, the catalogue has "
+                          f"{list(classes)}", source=source)
+    if data.get("crop") != CROP:
+        raise FormatError(f"weights are for {data.get('crop')}-pixel crops, not {CROP}", source=source)
+    net = CropNet(len(names))
+    try:
+        net.load_state_dict(data["state_dict"])
+    except (RuntimeError, KeyError, TypeError) as err:
+        first = str(err).strip().splitlines()[0][:160]
+        raise FormatError(f"weights do not fit the network: {first}", source=source) from None
+    return Classifier(net, names, float(data.get("temperature", 1.0)), dict(data.get("meta") or {}))

@@ -1,0 +1,126 @@
+"""From bench records to the paper's numbers: Table I, the H sweep, and the checks of its claims.
+
+Metrics per episode (from the runner's result): total time = episode time (planning + motion
+planning + robot time, what the 900 s timeout bounds); execution time = motion planning +
+robot time; time per action; items packed; mistakes (failed Validate); actions; success.
+"""
+
+from __future__ import annotations
+
+import statistics
+from dataclasses import dataclass
+from typing import Any, Iterable
+
+from lesample_cli.experiment import PAPER_METHODS, PRESETS
+
+# Table I of the paper (H in 0.3-0.5): total time (s), time per action (s), items packed.
+# DESPOT and POMCP-ER timed out; the paper sets their total time to 900 s (its "**").
+PAPER_TABLE1 = {"lesample": (411.3, 11.5, 8.0), "ffreplan": (658.3, 13.2, 8.0),
+                "bpstream": (770.4, 20.3, 8.0), "despot": (900.0, 71.0, 4.5),
+                "pomcp-er": (900.0, 539.9, 1.0)}
+LABELS = {"lesample": "LESAMPLE", "ffreplan": "FF-Replan", "bpstream": "BPSTREAM*",
+          "despot": "DESPOT", "pomcp-er": "POMCP-ER"}
+METRICS = ("total_time", "time_per_action", "items_packed", "mistakes", "actions", "success",
+           "planning_time", "execution_time")
+TABLE1_RANGE = (min(PRESETS["table1"]), max(PRESETS["table1"]))
+
+
+@dataclass(frozen=True)
+class Row:
+    method: str
+    scene: str
+    entropy: float
+    noise: str
+    run: int
+    values: dict[str, float]
+
+
+def rows(records: Iterable[dict[str, Any]]) -> list[Row]:
+    """One row per finished episode (records that carry an error are left out)."""
+    out = []
+    for rec in records:
+        r = rec.get("result")
+        if r is None:
+            continue
+        values = {"total_time": r["episode_time"], "time_per_action": r["time_per_action"],
+                  "items_packed": r["items_packed"], "mistakes": r["mistakes"],
+                  "actions": r["actions"], "success": float(r["success"]),
+                  "planning_time": r["planning_time"],
+                  "execution_time": r["motion_time"] + r["robot_time"],
+                  "plan_calls": r["plan_calls"], "timed_out": float(r["timed_out"])}
+        out.append(Row(rec["method"], rec["scene"], float(rec["entropy"]), rec["noise"],
+                       int(rec.get("run", 0)), values))
+    return out
+
+
+def mean_sd(values: list[float]) -> tuple[float, float]:
+    if not values:
+        return float("nan"), float("nan")
+    return statistics.fmean(values), statistics.pstdev(values) if len(values) > 1 else 0.0
+
+
+def select(data: list[Row], method: str | None = None, noise: str | None = None,
+           entropy: float | None = None, low_entropy: bool = False) -> list[Row]:
+    lo, hi = TABLE1_RANGE
+    return [r for r in data if (method is None or r.method == method)
+            and (noise is None or r.noise == noise)
+            and (entropy is None or abs(r.entropy - entropy) < 1e-9)
+            and (not low_entropy or lo - 1e-9 <= r.entropy <= hi + 1e-9)]
+
+
+def stat(data: list[Row], metric: str) -> tuple[float, float]:
+    return mean_sd([r.values[metric] for r in data])
+
+
+def ordered_methods(data: list[Row]) -> list[str]:
+    present = {r.method for r in data}
+    return [m for m in PAPER_METHODS if m in present] + sorted(present - set(PAPER_METHODS))
+
+
+def noises(data: list[Row]) -> list[str]:
+    return sorted({r.noise for r in data})
+
+
+def entropies(data: list[Row]) -> list[float]:
+    return sorted({r.entropy for r in data})
+
+
+def cell(data: list[Row], metric: str, digits: int = 1) -> str:
+    mean, sd = stat(data, metric)
+    if mean != mean:
+        return "-"
+    return f"{mean:.{digits}f} ± {sd:.{digits}f}"
+
+
+def table1(data: list[Row], noise: str) -> str:
+    """Table I for one noise model (H in 0.3-0.5), mean ± sd, beside the paper's numbers."""
+    head = ("| Method | n | Total time (s) | paper | Time/action (s) | paper | Items packed | "
+            "paper | Mistakes | Actions | Success | Planning (s) | Execution (s) |")
+    lines = [head, "|" + "---|" * 13]
+    for method in ordered_methods(data):
+        sub = select(data, method, noise, low_entropy=True)
+        if not sub:
+            continue
+        paper = PAPER_TABLE1.get(method)
+        ptot, ptpa, pitems = (f"{paper[0]:.1f}" + ("**" if paper[0] >= 900 else ""),
+                              f"{paper[1]:.1f}", f"{paper[2]:.1f}") if paper else ("-",) * 3
+        success = stat(sub, "success")[0]
+        lines.append(f"| {LABELS.get(method, method)} | {len(sub)} | {cell(sub, 'total_time')} "
+                     f"| {ptot} | {cell(sub, 'time_per_action', 2)} | {ptpa} "
+                     f"| {cell(sub, 'items_packed')} | {pitems} | {cell(sub, 'mistakes', 2)} "
+                     f"| {cell(sub, 'actions')} | {100 * success:.0f}% "
+                     f"| {cell(sub, 'planning_time', 2)} | {cell(sub, 'execution_time')} |")
+    return "\n".join(lines)
+
+
+def sweep_table(data: list[Row], noise: str, metric: str, digits: int = 2) -> str:
+    hs = entropies(data)
+    lines = ["| Method | " + " | ".join(f"H={h:g}" for h in hs) + " |",
+             "|---|" + "---|" * len(hs)]
+    for method in ordered_methods(data):
+        cells = []
+        for h in hs:
+            mean, _ = stat(select(data, method, noise, entropy=h), metric)
+            cells.append("-" if mean != mean else f"{mean:.{digits}f}")
+        lines.append(f"| {LABELS.get(method, method)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)

@@ -1,0 +1,100 @@
+"""The grocery domain's semantics, checked with the real Fast Downward, and every plan for
+every shipped scene replayed to the goal."""
+
+import numpy as np
+import pytest
+
+import domains
+import fd_wrapper
+from lesample_cli.errors import UnsolvableError
+from lesample_cli.grocery import (Action, apply, arrangement_errors, feasible, goal_reached,
+                                  problem_pddl,
+                                  read_hypothesis, violation)
+from lesample_cli.perception import belief_from_detections
+from lesample_cli.sampling import sample
+from lesample_cli.scene import SHIPPED, load_scene
+from lesample_cli.scenegraph import SceneGraph
+from sim.synthetic import SyntheticDetector
+from tests.pddl_facts import goal_facts, init_facts
+
+DOMAIN = domains.path("grocery.pddl")
+HEAVY = {"master_chef_can", "cracker_box", "sugar_box", "mustard_bottle"}
+
+
+def solve(tmp_path, problem: str):
+    path = tmp_path / "problem.pddl"
+    path.write_text(problem)
+    return [Action.parse(a) for a in fd_wrapper.plan(DOMAIN, path).actions]
+
+
+def with_goal(problem: str, goal: str) -> str:
+    return problem.split("(:goal")[0] + f"(:goal {goal}))\n"
+
+
+def two_stack():
+    # o2 (light) rests on o1 (heavy) on the table
+    return SceneGraph({"o1": "table", "o2": "o1"}, {}, 2), {"o1": "sugar_box", "o2": "gelatin_box"}
+
+
+def test_unstacking_frees_the_support(tmp_path):
+    graph, hyp = two_stack()
+    plan = solve(tmp_path, with_goal(problem_pddl(graph, hyp, HEAVY), "(holding o1)"))
+    assert [a.name for a in plan] == ["unstack", "put-down", "pick"]
+    for action in plan:
+        assert violation(graph, action, {"o1": True, "o2": False}) is None
+        graph = apply(graph, action)
+    assert graph.held == "o1" and graph.support["o2"] == "table"
+
+
+def test_a_light_item_cannot_go_on_the_box_floor(tmp_path):
+    graph = SceneGraph({"o1": "hand"}, {}, 2)
+    problem = with_goal(problem_pddl(graph, {"o1": "tuna_fish_can"}, HEAVY), "(at-slot o1 slot1)")
+    with pytest.raises(UnsolvableError):
+        solve(tmp_path, problem)
+    heavy = with_goal(problem_pddl(graph, {"o1": "sugar_box"}, HEAVY), "(at-slot o1 slot1)")
+    assert [a.name for a in solve(tmp_path, heavy)] == ["pack-heavy"]
+
+
+def test_only_light_items_go_on_a_packed_light_item(tmp_path):
+    # o1 heavy on the floor, o2 light on it, o3 in hand
+    graph = SceneGraph({"o1": "box", "o2": "o1", "o3": "hand"}, {"o1": 1}, 2)
+    light = problem_pddl(graph, {"o1": "sugar_box", "o2": "tuna_fish_can", "o3": "gelatin_box"}, HEAVY)
+    assert [str(a) for a in solve(tmp_path, with_goal(light, "(on o3 o2)"))] == ["(pack-light o3 o2)"]
+    heavy = problem_pddl(graph, {"o1": "sugar_box", "o2": "tuna_fish_can", "o3": "cracker_box"}, HEAVY)
+    with pytest.raises(UnsolvableError):
+        solve(tmp_path, with_goal(heavy, "(on o3 o2)"))
+
+
+def test_problem_round_trip_gives_back_the_scene_graph(catalogue):
+    scene = load_scene("s3")
+    text = problem_pddl(scene.graph, scene.classes, catalogue.heavy_classes)
+    facts = init_facts(text)
+    assert "(on o2 o1)" in facts and "(on o3 o2)" in facts and "(on-table o1)" in facts
+    assert "(clear o3)" in facts and "(clear o1)" not in facts and "(handempty)" in facts
+    assert {f"(slot-free slot{k})" for k in range(1, 5)} <= facts
+    assert ("(heavy o2)" in facts) and ("(light o1)" in facts)
+    assert goal_facts(text) == {f"(packed o{k})" for k in range(1, 9)}
+    assert read_hypothesis(text) == scene.classes
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_plan_for_sampled_hypotheses_replays_to_the_goal(tmp_path, name, catalogue):
+    scene = load_scene(name)
+    detections = SyntheticDetector(catalogue).detect(scene)
+    belief = belief_from_detections(detections, catalogue, scene.box_slots, 0.9, "smooth", 7)
+    rng = np.random.default_rng(0)
+    solved = 0
+    for _ in range(6):
+        hyp = sample(belief, rng)
+        heavy = {o: c in catalogue.heavy_classes for o, c in hyp.items()}
+        if not feasible(scene.graph, heavy):  # proving these unsolvable exhausts the space
+            assert sum(heavy.values()) > scene.box_slots or not any(heavy.values())
+            continue
+        plan = solve(tmp_path, problem_pddl(scene.graph, hyp, catalogue.heavy_classes))
+        graph = scene.graph
+        for action in plan:
+            assert violation(graph, action, heavy) is None, action
+            graph = apply(graph, action)
+        assert goal_reached(graph) and arrangement_errors(graph, heavy) == []
+        solved += 1
+    assert solved >= 1

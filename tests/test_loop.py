@@ -1,0 +1,47 @@
+"""Algorithm 1 end to end on the symbolic world, with the real Fast Downward."""
+
+import json
+
+import pytest
+
+from lesample_cli.runner import EpisodeConfig, run_episode
+from lesample_cli.scene import SHIPPED, load_scene
+
+
+@pytest.mark.parametrize("entropy", [0.1, 0.4, 0.9])
+@pytest.mark.parametrize("scene", SHIPPED)
+def test_loop_packs_every_item_validly(scene, entropy, catalogue):
+    record = run_episode(EpisodeConfig(scene=scene, entropy=entropy, seed=3))
+    r = record["result"]
+    assert r["success"] and r["arrangement_errors"] == []
+    assert r["items_packed"] == r["items_total"] == 8
+    picks = [s for s in r["trace"] if "valid" in s]
+    assert r["mistakes"] == sum(not s["valid"] for s in picks)
+    assert all(s["observed"] == load_scene(scene).classes[s["action"].split()[1].rstrip(")")]
+               for s in picks)
+    assert r["plan_calls"] >= 1 + r["mistakes"]  # every mistake makes it replan
+    assert r["actions"] >= 16
+
+
+def test_a_run_record_says_how_to_reproduce_it():
+    record = run_episode(EpisodeConfig(scene="s2", entropy=0.7, seed=11))
+    again = run_episode(EpisodeConfig(scene="s2", entropy=0.7, seed=11))
+    assert record["seed"] == 11 and record["config"]["entropy"] == 0.7
+    assert {"python", "numpy", "fast-downward.translate"} <= set(record["versions"])
+    assert record["result"]["trace"] == again["result"]["trace"]
+    json.dumps(record)
+
+
+def test_mistakes_grow_with_entropy_for_lesample():
+    def mistakes(h):
+        return sum(run_episode(EpisodeConfig(scene="s1", entropy=h, seed=s))["result"]["mistakes"]
+                   for s in range(4))
+
+    assert mistakes(0.1) < mistakes(0.9)
+
+
+def test_the_timeout_stops_an_episode():
+    record = run_episode(EpisodeConfig(scene="s4", entropy=0.4, seed=1, timeout=25.0))
+    r = record["result"]
+    assert r["timed_out"] and not r["success"] and r["stop_reason"] == "timeout"
+    assert r["actions"] < 16
