@@ -34,7 +34,7 @@ def object_entropies(probs: np.ndarray) -> np.ndarray:
     """Each object's Shannon entropy in bits, divided by log2 |C| (so in [0, 1])."""
     probs = np.atleast_2d(np.asarray(probs, dtype=float))
     logs = np.log2(np.where(probs > 0, probs, 1.0))
-    return -(probs * logs).sum(axis=1) / np.log2(probs.shape[1])
+    return 0.0 - (probs * logs).sum(axis=1) / np.log2(probs.shape[1])  # 0.0 -: no "-0.00"
 
 
 def belief_entropy(probs: np.ndarray) -> float:

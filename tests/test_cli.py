@@ -162,3 +162,17 @@ def test_the_readme_exit_code_table_matches_the_code():
         if len(cells) >= 2 and cells[0].isdigit():
             table[int(cells[0])] = cells[1]
     assert table == errors.EXIT_CODES
+
+
+def test_shipped_data_is_found_outside_a_checkout(tmp_path):
+    """From another directory the installed package (not the checkout) is imported; its
+    domain, catalogue and scenes must come with it as package data."""
+    code = ("import domains, problems; "
+            "assert domains.path('grocery.pddl').is_file(); "
+            "assert domains.path('catalogue.yaml').is_file(); "
+            "assert all(problems.path(f's{k}.yaml').is_file() for k in range(1, 6))")
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr
+    result = run_cli("perceive", "--scene", "s4", "--entropy", "0.2", cwd=tmp_path)
+    assert result.returncode == 0 and json.loads(result.stdout)["box"]["slots"] == 4
