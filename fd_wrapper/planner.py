@@ -102,10 +102,13 @@ def plan(domain: str | os.PathLike, problem: str | os.PathLike, *, search: str |
             raise PDDLError("no such PDDL file", source=str(path))
     with tempfile.TemporaryDirectory(prefix="lesample-fd-") as scratch:
         argv = [sys.executable, str(driver_path)]
+        # The driver applies the memory limit to each component and reports running out with
+        # its own exit codes; the time limit is enforced here, on the whole process tree.
+        argv += ["--overall-memory-limit", f"{memory_limit_mb}M"] if memory_limit_mb else []
         argv += ["--alias", alias] if alias else []
         argv += [str(domain), str(problem)]
         argv += [] if alias else ["--search", search or DEFAULT_SEARCH]
-        done = run(argv, cwd=scratch, time_limit=time_limit, memory_limit_mb=memory_limit_mb)
+        done = run(argv, cwd=scratch, time_limit=time_limit)
         output = done.stdout + "\n" + done.stderr
         if done.timed_out:
             raise PlannerTimeout(f"no plan within the time limit of {time_limit} s",
@@ -128,7 +131,7 @@ def _raise_for(code, output: str, problem: Path, time_limit, memory_limit_mb) ->
         raise NoPlanError("the search ended without finding a plan", source=source)
     if code in FD_OUT_OF_TIME:
         raise PlannerTimeout(f"planner time limit reached ({time_limit} s)", source=source)
-    if code in FD_OUT_OF_MEMORY or code == -9:
+    if code in FD_OUT_OF_MEMORY or code == -9 or "MemoryError" in output:
         raise PlannerOutOfMemory(f"planner memory limit reached ({memory_limit_mb} MB)",
                                  source=source)
     if code in FD_INPUT_ERROR:

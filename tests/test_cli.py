@@ -131,6 +131,13 @@ def test_unsolvable_and_timeout_leave_no_output_file(tmp_path):
     assert not out.exists() and not list(tmp_path.glob(".plan.txt*"))
 
 
+def test_a_memory_limit_is_its_own_outcome(tmp_path):
+    out = tmp_path / "plan.txt"
+    result = run_cli("plan", ROOT / "problems" / "example.pddl", "--memory-limit", "20", "-o", out)
+    one_line_error(result, errors.MEMORY_LIMIT, "memory limit")
+    assert not out.exists()
+
+
 def test_a_missing_planner(tmp_path):
     result = run_cli("plan", ROOT / "problems" / "example.pddl",
                      env={"LESAMPLE_FAST_DOWNWARD": str(tmp_path / "nowhere.py")})
