@@ -103,8 +103,9 @@ class ResultsFile:
     def __init__(self, path: str | os.PathLike):
         self.path = Path(path)
 
-    def load(self) -> list[dict[str, Any]]:
-        """The records so far; a torn last line (an interrupted write) is cut off."""
+    def load(self, repair: bool = False) -> list[dict[str, Any]]:
+        """The records so far. A torn last line (an interrupted write) is ignored, and with
+        ``repair`` (only the writer may) cut off the file, so the next append starts clean."""
         if not self.path.exists():
             return []
         try:
@@ -112,7 +113,7 @@ class ResultsFile:
         except OSError as err:
             raise FileError(f"cannot read: {err.strerror}", source=str(self.path)) from None
         end = data.rfind(b"\n") + 1
-        if end < len(data):
+        if repair and end < len(data):
             with open(self.path, "r+b") as handle:
                 handle.truncate(end)
         records = []
@@ -131,7 +132,8 @@ class ResultsFile:
         return records
 
     def done(self) -> set[str]:
-        return {r["key"] for r in self.load()}
+        """The keys already run; repairs a torn last line."""
+        return {r["key"] for r in self.load(repair=True)}
 
     def append(self, record: dict[str, Any]) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)

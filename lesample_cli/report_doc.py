@@ -1,0 +1,81 @@
+"""The Markdown report of a bench results file: Table I, the H sweep, the claims, the figures."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from lesample_cli import claims as claims_mod
+from lesample_cli.reporting import entropies, noises, ordered_methods, rows, sweep_table, table1
+
+NOTE = """\
+Times are those the runner records: *planning* is wall-clock time deciding on this machine
+(Fast Downward calls included), *execution* is motion planning plus simulated robot time
+(the symbolic simulator charges a nominal 10 s per action and plans no motion), *total* is
+their sum, which the 900 s timeout bounds. Mean ± population standard deviation over the
+episodes (5 scenes x 5 runs x each H). The paper's numbers (Table I) are from pybullet with
+BiRRT motion planning, so absolute times are not comparable; orderings are."""
+
+ANALYSIS = """\
+Under the `calibrated` noise model the true class is drawn from the belief itself. Then an
+object's chance of a mistake is 1 - max_c B_i(c) for the argmax (FF-Replan) and
+1 - sum_c B_i(c)^2 for a weighted draw (LESAMPLE), and max_c p >= sum_c p^2 for every
+distribution: determinising minimises each object's expected mistakes, so FF-Replan should
+make no more mistakes than LESAMPLE. The paper's ordering (LESAMPLE fewer) can only come from
+a noise that ranks a wrong class first more often than its probabilities say: `smooth`
+never does (the top class stays the detector's), `confuse` does for the objects whose mass it
+moves. The table below gives, per noise model and H, how often the initial belief's most
+probable class is wrong (the argmax's mistake rate) and the mean 1 - B_i(true class) (a
+weighted draw's)."""
+
+
+def bench_command(records: list[dict[str, Any]], output: str) -> str:
+    """The ``lesample bench`` command line that asks for exactly these episodes."""
+    data = rows(records)
+    first = next((r for r in records if r.get("config")), {})
+    config = first.get("config", {})
+    runs = 1 + max((int(r.get("run", 0)) for r in records), default=0)
+    parts = ["lesample bench", f"--methods {','.join(ordered_methods(data))}",
+             f"--scenes {','.join(sorted({r['scene'] for r in records}))}",
+             f"--entropies {','.join(f'{h:g}' for h in entropies(data))}",
+             f"--noise {','.join(noises(data))}", f"--runs {runs}",
+             f"--timeout {config.get('timeout', 900):g}", f"--sim {config.get('sim', 'symbolic')}",
+             f"--perception {config.get('perception', 'synthetic')}", f"-o {output}"]
+    return " ".join(parts)
+
+
+def _error_table(records: list[dict[str, Any]]) -> str:
+    rates = claims_mod.top_class_errors(records)
+    hs = sorted({h for _, h in rates})
+    lines = ["| noise | " + " | ".join(f"H={h:g}" for h in hs) + " |", "|---|" + "---|" * len(hs)]
+    for noise in sorted({n for n, _ in rates}):
+        cells = [f"{rates[(noise, h)][0]:.2f} / {rates[(noise, h)][1]:.2f}"
+                 if (noise, h) in rates else "-" for h in hs]
+        lines.append(f"| {noise} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n\n(argmax wrong / weighted draw wrong, per object)"
+
+
+def document(records: list[dict[str, Any]], source: str, figures: list[Path],
+             command: str | None = None) -> str:
+    data = rows(records)
+    errors = [r for r in records if r.get("result") is None]
+    out = ["# LESAMPLE and the baselines: the paper's experiment (Section VIII)", "",
+           f"Results: `{source}`, {len(data)} episodes"
+           + (f", {len(errors)} that ended in an error (left out)" if errors else "") + ".", "",
+           "Made with:", "", "```", command or bench_command(records, source),
+           f"lesample report {source} -o <dir>", "```", "", NOTE, ""]
+    for noise in noises(data):
+        out += [f"## Table I, noise model `{noise}` (H in 0.3-0.5)", "", table1(data, noise), "",
+                "Claims of Section VIII, H in 0.3-0.5:", "",
+                claims_mod.markdown(claims_mod.low_entropy_claims(data, noise)), ""]
+        sweep = claims_mod.sweep_claims(data, noise)
+        if sweep:
+            out += [f"### The H sweep, noise `{noise}` (cf. Fig. 9)", "",
+                    "Planning time (s):", "", sweep_table(data, noise, "planning_time"), "",
+                    "Mistakes:", "", sweep_table(data, noise, "mistakes"), "",
+                    "Total time (s):", "", sweep_table(data, noise, "total_time", 1), "",
+                    claims_mod.markdown(sweep), ""]
+    out += ["## Which class does the noise rank first?", "", ANALYSIS, "", _error_table(records),
+            "", "## Figures", ""]
+    out += [f"![{p.stem}]({p.name})" for p in figures]
+    return "\n".join(out) + "\n"
