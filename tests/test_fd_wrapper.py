@@ -67,13 +67,14 @@ def _processes_mentioning(text: str) -> list[str]:
 
 def test_a_timeout_kills_the_whole_planner_tree(tmp_path, catalogue):
     problem = unsolvable_problem(tmp_path, catalogue)
+    marker = "astar(lmcut(),bound=987654321)"  # an argument only this test's search binary has
     start = time.perf_counter()
     with pytest.raises(PlannerTimeout):
-        fd_wrapper.plan(domains.path("grocery.pddl"), problem, time_limit=0.5)
-    assert time.perf_counter() - start < 5
+        fd_wrapper.plan(domains.path("grocery.pddl"), problem, search=marker, time_limit=1.0)
+    assert time.perf_counter() - start < 6
     time.sleep(0.2)
     assert _processes_mentioning(str(problem)) == []
-    assert _processes_mentioning("astar(lmcut())") == []
+    assert _processes_mentioning(marker) == []
 
 
 def test_bad_pddl_gives_the_planners_message(tmp_path):
