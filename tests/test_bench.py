@@ -1,0 +1,87 @@
+"""lesample bench survives being killed, never runs an episode twice, and feeds report; the
+Ray backend runs episodes on a local instance."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections import Counter
+
+import pytest
+
+from lesample_cli.backends import run_ray, run_serial
+from lesample_cli.experiment import Protocol, ResultsFile, pending
+from tests.conftest import run_cli
+
+SMALL = ["--methods", "lesample,ffreplan", "--scenes", "s1", "--entropies", "0.3,0.5",
+         "--runs", "2", "--noise", "confuse"]  # 8 episodes
+
+
+def _keys(path) -> Counter:
+    return Counter(json.loads(line)["key"] for line in open(path) if line.strip())
+
+
+def test_killed_bench_resumes_and_runs_each_episode_once(tmp_path):
+    out = tmp_path / "results.jsonl"
+    args = [sys.executable, "-m", "lesample_cli", "bench", *SMALL, "-o", str(out)]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and (not out.exists() or len(_keys(out)) < 2):
+            time.sleep(0.05)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    before = _keys(out)
+    assert 2 <= sum(before.values()) < 8, "the kill came too late to test anything"
+    with open(out, "a") as handle:
+        handle.write('{"key": "torn')  # a write cut short by the kill
+    done = run_cli("bench", *SMALL, "-o", out)
+    assert done.returncode == 0, done.stderr
+    after = _keys(out)
+    assert len(after) == 8 and set(after.values()) == {1}
+    assert all(after[k] == 1 for k in before)
+    again = run_cli("bench", *SMALL, "-o", out)
+    assert again.returncode == 0 and "running 0" in again.stderr and _keys(out) == after
+
+
+def _small_results(tmp_path):
+    protocol = Protocol(methods=("lesample", "ffreplan", "pomcp-er"), scenes=("s1",),
+                        entropies=(0.3, 0.7), runs=1, noises=("smooth", "calibrated"))
+    results = ResultsFile(tmp_path / "small.jsonl")
+    for record in run_serial(protocol, pending(protocol, results.done())):
+        results.append(record)
+    return results.path
+
+
+def test_report_builds_table_and_figures(tmp_path):
+    path = _small_results(tmp_path)
+    done = run_cli("report", path, "-o", tmp_path / "report")
+    assert done.returncode == 0, done.stderr
+    text = (tmp_path / "report" / "report.md").read_text()
+    assert "## Table I, noise model `calibrated`" in text and "| LESAMPLE | 1 |" in text
+    assert "411.3" in text and "lesample bench --methods lesample,ffreplan,pomcp-er" in text
+    for name in ("fig5_timing", "fig6_mistakes", "fig7_actions", "fig9_entropy_sweep"):
+        png = tmp_path / "report" / f"{name}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and f"({name}.png)" in text
+
+
+def test_report_rejects_a_file_without_episodes(tmp_path):
+    empty = tmp_path / "empty.jsonl"
+    empty.write_text("")
+    done = run_cli("report", empty, "-o", tmp_path / "r")
+    assert done.returncode == 31 and done.stderr.count("\n") == 1
+
+
+@pytest.mark.slow
+def test_ray_backend_runs_two_episodes_locally():
+    pytest.importorskip("ray", reason="ray is not installed (pip install 'lesample[ray]')")
+    protocol = Protocol(methods=("ffreplan",), scenes=("s1",), entropies=(0.3,), runs=2)
+    records = list(run_ray(protocol, protocol.episodes(), "local", workers=2))
+    assert sorted(r["key"] for r in records) == sorted(s.key for s in protocol.episodes())
+    assert all(r["result"]["success"] for r in records)

@@ -1,0 +1,109 @@
+"""Every registered method finishes a small episode; the belief-space baselines keep to their
+budgets; the grocery POMDP's rewards and the particle filters do what the paper says."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lesample_cli.methods import METHODS, MethodContext, method
+from lesample_cli.methods.bpstream import ObjectParticles
+from lesample_cli.methods.packing_pomdp import (DONE, R_GOAL, R_PACK, R_VIOLATION,
+                                                PackingModel)
+from lesample_cli.grocery import Action
+from lesample_cli.perception import belief_from_detections
+from lesample_cli.planning import TaskPlanner
+from lesample_cli.runner import EpisodeConfig, run_episode
+from lesample_cli.scene import load_scene
+from lesample_cli.scenegraph import SceneGraph
+from sim.symbolic import SymbolicWorld
+from sim.synthetic import SyntheticDetector
+
+METRICS = ("success", "items_packed", "items_total", "mistakes", "actions", "planning_time",
+           "robot_time", "episode_time", "time_per_action", "plan_calls", "decisions")
+
+
+@pytest.mark.parametrize("name", list(METHODS))
+def test_every_method_packs_a_scene(name):
+    record = run_episode(EpisodeConfig("s1", 0.3, method=name, noise="confuse", seed=3,
+                                       timeout=900))
+    result = record["result"]
+    assert set(METRICS) <= set(result)
+    assert result["stop_reason"] == "goal reached in the belief"
+    assert result["success"] and result["items_packed"] == result["items_total"] == 8
+    assert result["actions"] >= 16  # 8 picks and 8 places at least
+    assert record["method"] == name and record["seed"] == 3 and "versions" in record
+
+
+@pytest.mark.parametrize("name", ["pomcp-er", "despot", "bpstream"])
+def test_seeded_methods_repeat_exactly(name):
+    config = EpisodeConfig("s2", 0.5, method=name, noise="confuse", seed=11)
+    first, second = run_episode(config)["result"], run_episode(config)["result"]
+    assert first["trace"] == second["trace"]
+
+
+def _first_belief(catalogue, scene="s1", entropy=0.4):
+    scene = load_scene(scene, catalogue)
+    detections = SyntheticDetector().detect(SymbolicWorld(scene))
+    return belief_from_detections(detections, catalogue, scene.box_slots, entropy, "confuse", 5)
+
+
+def _context(catalogue, **options):
+    return MethodContext(TaskPlanner(catalogue=catalogue), catalogue,
+                         np.random.default_rng(0), options)
+
+
+@pytest.mark.parametrize("name", ["pomcp-er", "despot"])
+def test_belief_space_methods_keep_the_iteration_budget(catalogue, name):
+    planner = method(name)(_context(catalogue))
+    decision = planner.decide(_first_belief(catalogue))
+    iterations, _ = planner.searches[-1]
+    # DESPOT may stop before its first trial when the root's bounds already meet
+    assert (0 if name == "despot" else 1) <= iterations <= 10 and decision.commit == 1 and len(decision.actions) == 1
+
+
+@pytest.mark.parametrize("name", ["pomcp-er", "despot"])
+def test_belief_space_methods_keep_the_time_budget(catalogue, name):
+    planner = method(name)(_context(catalogue, iterations=10**6, time_limit=0.05,
+                                    **({"regularisation": 0.0} if name == "despot" else {})))
+    planner.decide(_first_belief(catalogue))
+    iterations, seconds = planner.searches[-1]
+    assert iterations < 10**6
+    assert seconds < 0.05 + 0.25  # one simulation or trial past the limit at most
+
+
+def _graph():
+    return SceneGraph({"a": "hand", "b": "table", "c": "box"}, {"c": 1}, 2)
+
+
+def test_rewards_of_the_grocery_pomdp(catalogue):
+    model = PackingModel(catalogue.heavy_classes)
+    heavy, light = "master_chef_can", "pudding_box"
+    assert catalogue.is_heavy(heavy) and not catalogue.is_heavy(light)
+    state = model.state(_graph(), {"a": heavy, "b": light, "c": heavy})
+    packed = model.step(state, Action("pack-heavy", ("a", "slot2")))
+    assert packed.reward == R_PACK and packed.observation == (True, None)
+    wrong = model.step(model.state(_graph(), {"a": light, "b": light, "c": heavy}),
+                       Action("pack-heavy", ("a", "slot2")))
+    assert wrong.reward == R_VIOLATION and wrong.state.graph == _graph()
+    picked = model.step(packed.state, Action("pick", ("b",)))
+    assert picked.observation == (True, light)
+    last = model.step(picked.state, Action("pack-light", ("b", "a")))
+    assert last.reward == R_PACK + R_GOAL and model.done(last.state)
+    assert model.actions(last.state) == [DONE]
+
+
+def test_preferred_actions_only_pack_by_the_observed_weight(catalogue):
+    model = PackingModel(catalogue.heavy_classes)
+    state = model.state(_graph(), {"a": "pudding_box", "b": "pudding_box", "c": "sugar_box"})
+    assert model.actions(state) == [Action("pack-light", ("a", "c"))]
+    everything = PackingModel(catalogue.heavy_classes, preferred=False).actions(state)
+    assert Action("put-down", ("a",)) in everything and len(everything) == 3
+
+
+def test_bpstream_particle_filter():
+    particles = ObjectParticles(["x", "y", "x", "z"], np.full(4, 0.25))
+    particles.observe("x")
+    assert particles.weights.tolist() == [0.5, 0.0, 0.5, 0.0]
+    particles.observe("w")  # no particle agreed: they all become the observed class
+    assert particles.classes == ["w"] * 4 and particles.draw(np.random.default_rng(0)) == "w"
