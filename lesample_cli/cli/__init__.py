@@ -24,6 +24,7 @@ SUBCOMMANDS = {
     "loop": "lesample_cli.cli.loop:loop",
     "bench": "lesample_cli.cli.bench:bench",
     "report": "lesample_cli.cli.report:report",
+    "train-detector": "lesample_cli.cli.train_detector:train_detector",
 }
 
 HELP = {
@@ -35,6 +36,7 @@ HELP = {
     "loop": "The full LESAMPLE loop (Algorithm 1) on a scene.",
     "bench": "The paper's experiment: every method on every task, to a results file.",
     "report": "Results file to a Markdown report with Table I and the figures.",
+    "train-detector": "Train the image detector on pybullet renders (reproducible from a seed).",
 }
 
 
