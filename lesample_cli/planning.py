@@ -24,6 +24,7 @@ class PlannerOptions:
     alias: str | None = None
     time_limit: float | None = None
     driver: str | None = None
+    inprocess: bool = False  # fd_wrapper.plan_inprocess: the same plans, faster
 
 
 @dataclass
@@ -48,10 +49,10 @@ class TaskPlanner:
         start = time.perf_counter()
         self.calls += 1
         try:
-            result = fd_wrapper.plan(self.domain, path, search=self.options.search,
-                                     alias=self.options.alias,
-                                     time_limit=self.options.time_limit,
-                                     driver=self.options.driver)
+            solve = fd_wrapper.plan_inprocess if self.options.inprocess else fd_wrapper.plan
+            result = solve(self.domain, path, search=self.options.search,
+                           alias=self.options.alias, time_limit=self.options.time_limit,
+                           driver=self.options.driver)
         finally:
             self.seconds += time.perf_counter() - start
             path.unlink(missing_ok=True)

@@ -40,7 +40,9 @@ def bench_command(records: list[dict[str, Any]], output: str) -> str:
              f"--entropies {','.join(f'{h:g}' for h in entropies(data))}",
              f"--noise {','.join(noises(data))}", f"--runs {runs}",
              f"--timeout {config.get('timeout', 900):g}", f"--sim {config.get('sim', 'symbolic')}",
-             f"--perception {config.get('perception', 'synthetic')}", f"-o {output}"]
+             f"--perception {config.get('perception', 'synthetic')}",
+             f"--fd {'inprocess' if config.get('planner', {}).get('inprocess') else 'driver'}",
+             f"-o {output}"]
     return " ".join(parts)
 
 

@@ -42,6 +42,10 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
 @click.option("--sim", type=click.Choice(list(SIMULATORS)), default="symbolic", show_default=True)
 @click.option("--perception", type=click.Choice(list(DETECTORS)), default="synthetic",
               show_default=True)
+@click.option("--fd", type=click.Choice(["inprocess", "driver"]), default="inprocess",
+              show_default=True,
+              help="Fast Downward: translator in the worker and only the search as a subprocess "
+                   "(the same plans, ~4x faster calls), or the fast-downward.py driver.")
 @click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
               help="Local worker processes.")
 @click.option("--ray", "ray_address", default=None,
@@ -49,8 +53,8 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
 @click.option("--option", "options", multiple=True, metavar="METHOD.KEY=VALUE",
               help="A method budget, e.g. pomcp-er.iterations=100 (JSON value).")
 @click.option("-o", "--output", required=True, help="Results file (JSON lines), appended to.")
-def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, perception, workers,
-          ray_address, options, output) -> None:
+def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, perception, fd,
+          workers, ray_address, options, output) -> None:
     """Run every method on every task of the protocol, each episode once.
 
     Each finished episode is appended at once to OUTPUT as one JSON line (the run record with
@@ -60,8 +64,10 @@ def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, percept
     Example:  lesample bench --noise all --workers 2 -o results/symbolic.jsonl
     """
     from lesample_cli.experiment import PRESETS, Protocol, ResultsFile, pending
+    from lesample_cli.planning import PlannerOptions
 
     protocol = Protocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
+                        planner=PlannerOptions(inprocess=fd == "inprocess"),
                         noises=_split(noise, list(NOISE_MODELS), "--noise"),
                         entropies=tuple(float(h) for h in _split(entropies)) or PRESETS[preset],
                         method_options=_method_options(options))

@@ -1,0 +1,99 @@
+"""A faster path to the same plans: Fast Downward's translator run in this process, and only
+its C++ search as a subprocess (through ``fd_wrapper.process``).
+
+A driver call costs about 0.15 s, mostly two Python start-ups (the driver, then the
+translator) and the translator's imports; a method that replans after every action (BPSTREAM*)
+pays it dozens of times an episode. Here the translator (the ``fast_downward.translate``
+package inside the up-fast-downward wheel) is imported once, and each call parses, normalises
+and translates in memory, then feeds the SAS task to the ``downward`` search binary on stdin.
+The search, its options and its exit codes are those of the driver, so the plans are the
+same; ``plan_inprocess`` takes ``plan``'s arguments and returns its PlanResult. Other drivers
+($LESAMPLE_FAST_DOWNWARD, ``driver=``) and aliases go through ``plan`` unchanged.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from fd_wrapper.planner import (DEFAULT_SEARCH, ENV_DRIVER, FD_PLAN_FOUND, PlanResult,
+                                _cost, _raise_for, _search_time, find_driver, plan, read_plan)
+from fd_wrapper.process import run
+from lesample_cli.errors import PDDLError, PlannerError, PlannerTimeout
+
+_translator = None
+
+
+def _bin_dir() -> Path:
+    return find_driver().parent / "builds" / "release" / "bin"
+
+
+def _load_translator():
+    """The wheel's translator modules, imported once per process."""
+    global _translator
+    if _translator is None:
+        bin_dir = str(_bin_dir())
+        if bin_dir not in sys.path:
+            sys.path.append(bin_dir)
+        from fast_downward.translate import normalize, options, pddl_parser
+        from fast_downward.translate.main import pddl_to_sas
+        _translator = (options, pddl_parser, normalize, pddl_to_sas)
+    return _translator
+
+
+def translate(domain: Path, problem: Path) -> str:
+    """The SAS task of ``domain`` and ``problem``, as the driver's translate step writes it."""
+    options, pddl_parser, normalize, pddl_to_sas = _load_translator()
+    options.set_options([str(domain), str(problem)])
+    text = io.StringIO()
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            task = pddl_parser.open(domain_filename=str(domain), problem_filename=str(problem))
+            normalize.normalize(task)
+            pddl_to_sas(task).output(text)
+    except pddl_parser.ParseError as err:
+        raise PDDLError(str(err).replace("\n", " "), source=str(problem)) from None
+    except SystemExit as err:  # the translator exits on some input errors
+        raise PDDLError(f"the translator rejected the input (exit {err.code})",
+                        source=str(problem)) from None
+    except (AssertionError, KeyError, ValueError) as err:
+        raise PlannerError(f"the translator failed: {type(err).__name__}: {err}",
+                           source=str(problem)) from None
+    return text.getvalue()
+
+
+def plan_inprocess(domain: str | os.PathLike, problem: str | os.PathLike, *,
+                   search: str | None = None, alias: str | None = None,
+                   time_limit: float | None = None, memory_limit_mb: int | None = None,
+                   driver: str | None = None) -> PlanResult:
+    """``fd_wrapper.plan`` with the translator in this process (see the module docstring)."""
+    if alias or driver or os.environ.get(ENV_DRIVER) or memory_limit_mb:
+        return plan(domain, problem, search=search, alias=alias, time_limit=time_limit,
+                    memory_limit_mb=memory_limit_mb, driver=driver)
+    domain, problem = Path(domain).resolve(), Path(problem).resolve()
+    for path in (domain, problem):
+        if not path.is_file():
+            raise PDDLError("no such PDDL file", source=str(path))
+    start = time.perf_counter()
+    sas = translate(domain, problem)
+    left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.01)
+    with tempfile.TemporaryDirectory(prefix="lesample-fd-") as scratch:
+        argv = [str(_bin_dir() / "downward"), "--search", search or DEFAULT_SEARCH,
+                "--internal-plan-file", "sas_plan"]
+        done = run(argv, cwd=scratch, time_limit=left, stdin=sas)
+        output = done.stdout + "\n" + done.stderr
+        if done.timed_out:
+            raise PlannerTimeout(f"no plan within the time limit of {time_limit} s",
+                                 source=str(problem))
+        plan_files = sorted(Path(scratch).glob("sas_plan*"))
+        if done.returncode in FD_PLAN_FOUND and plan_files:
+            text = plan_files[-1].read_text()
+            return PlanResult(tuple(read_plan(text, str(plan_files[-1]))), _cost(text),
+                              time.perf_counter() - start, _search_time(output), tuple(argv))
+    _raise_for(done.returncode, output, problem, time_limit, memory_limit_mb)
+    raise AssertionError("unreachable")

@@ -1,0 +1,53 @@
+"""fd_wrapper.plan_inprocess (translator in this process, search as a subprocess) gives plans
+of the same cost as the fast-downward.py driver, and the same verdicts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import domains
+import fd_wrapper
+from lesample_cli.errors import PDDLError, UnsolvableError
+from lesample_cli.planning import PlannerOptions, TaskPlanner
+from lesample_cli.scene import SHIPPED, load_scene
+
+
+def _verdict(solve, domain, problem):
+    try:
+        result = solve(domain, problem)
+    except UnsolvableError:
+        return "unsolvable"
+    return result.cost, len(result.actions)
+
+
+@pytest.mark.parametrize("scene", SHIPPED)
+def test_inprocess_plans_cost_what_the_driver_plans_cost(tmp_path, catalogue, scene):
+    planner = TaskPlanner(catalogue=catalogue)
+    rng = np.random.default_rng(len(scene))
+    graph = load_scene(scene, catalogue).graph
+    hypotheses = [load_scene(scene, catalogue).classes] + [
+        {o: catalogue.names[int(rng.integers(len(catalogue.names)))] for o in graph.objects}
+        for _ in range(2)]
+    domain = str(domains.path("grocery.pddl"))
+    for k, hypothesis in enumerate(hypotheses):
+        problem = tmp_path / f"p{k}.pddl"
+        problem.write_text(planner.problem(graph, hypothesis))
+        assert _verdict(fd_wrapper.plan_inprocess, domain, problem) == \
+            _verdict(fd_wrapper.plan, domain, problem)
+
+
+def test_inprocess_reports_bad_pddl_as_the_driver_does(tmp_path):
+    bad = tmp_path / "bad.pddl"
+    bad.write_text("(define (problem p) (:domain grocery) (:objects a - item) (:init (nonsense a)) "
+                   "(:goal (packed a)))")
+    for solve in (fd_wrapper.plan, fd_wrapper.plan_inprocess):
+        with pytest.raises(PDDLError):
+            solve(str(domains.path("grocery.pddl")), bad)
+
+
+def test_task_planner_uses_the_inprocess_path_when_asked(catalogue):
+    scene = load_scene("s1", catalogue)
+    fast = TaskPlanner(PlannerOptions(inprocess=True), catalogue)
+    slow = TaskPlanner(PlannerOptions(), catalogue)
+    assert len(fast.solve(scene.graph, scene.classes)) == len(slow.solve(scene.graph, scene.classes))
