@@ -9,8 +9,6 @@ look at when the physical simulator is not needed.
 
 from __future__ import annotations
 
-import math
-
 import pybullet as p
 
 from lesample_cli.catalogue import Catalogue, default_catalogue
@@ -57,6 +55,8 @@ def placements(scene: Scene, catalogue: Catalogue) -> dict[str, tuple[tuple, flo
         support = graph.support[obj]
         if support == "hand":
             out[obj] = None
+        elif item.pose is not None:  # a state written by the physical simulator
+            out[obj] = (tuple(item.pose[:3]), _yaw(item.pose[3:7]))
         elif support == "table":
             x, y, z = layout.table_to_world(item.xy or (0.0, 0.0))
             out[obj] = ((x, y, z + height / 2), item.yaw)
@@ -73,6 +73,20 @@ def placements(scene: Scene, catalogue: Catalogue) -> dict[str, tuple[tuple, flo
     for item in scene.items:
         place(item.id)
     return out
+
+
+def _yaw(quat) -> float:
+    return p.getEulerFromQuaternion(list(quat))[2] if len(quat) == 4 else 0.0
+
+
+def camera_world(scene: Scene, catalogue: Catalogue | None = None):
+    """A world the head camera can look at: the physical simulator when it is installed,
+    else this static one."""
+    try:
+        from sim.pybullet_world import PybulletWorld
+    except ImportError:
+        return StaticWorld(scene, catalogue)
+    return PybulletWorld(scene, catalogue)
 
 
 class StaticWorld:

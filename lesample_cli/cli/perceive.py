@@ -14,21 +14,39 @@ from lesample_cli.scene import load_scene
 
 
 @click.command(epilog=EXIT_CODES_EPILOG)
-@click.option("--scene", "scene_path", required=True,
-              help="Scene YAML, or a shipped scene's name (s1 ... s5).")
+@click.argument("image", required=False)
+@click.option("--scene", "scene_path", default=None,
+              help="Scene YAML, or a shipped scene's name (s1 ... s5): the synthetic detector.")
+@click.option("--weights", default=None,
+              help="Detector weights for IMAGE (default: the shipped ones).")
 @entropy_option()
 @noise_option
 @seed_option
 @output_option()
-def perceive(scene_path: str, entropy: float, noise: str, seed: int, output: str) -> None:
+def perceive(image: str | None, scene_path: str | None, weights: str | None, entropy: float,
+             noise: str, seed: int, output: str) -> None:
     """Perceive a scene and write the belief over scene graphs as JSON.
+
+    With IMAGE (a PNG written by ``lesample capture``, with its .npz sidecar next to it) the
+    trained detector classifies each visible instance from its pixels and places it from
+    depth; hidden objects are not in the belief.
 
     The synthetic detector gives each object its true class with high confidence (it is a
     sensor model, so it may read the scene); entropy is then added until the belief's H
     (Eq. 1) equals --entropy.
 
     Example:  lesample perceive --scene s1 --entropy 0.4 --seed 3 -o belief.json
+              lesample perceive s1.png --entropy 0.4 --seed 3 -o belief.json
     """
+    if (image is None) == (scene_path is None):
+        raise click.UsageError("give either IMAGE or --scene, not both or neither")
+    if weights is not None and image is None:
+        raise click.UsageError("--weights applies to IMAGE only")
+    if image is not None:
+        from lesample_cli.detector.pipeline import belief_from_image
+
+        write_text(output, dump_belief(belief_from_image(image, entropy, noise, seed, weights)))
+        return
     from sim.synthetic import SyntheticDetector
 
     catalogue = default_catalogue()

@@ -117,7 +117,8 @@ class ClutterStage:
             if in_box:
                 x, y = cx + rng.uniform(-ix, ix) * 0.7, cy + rng.uniform(-iy, iy) * 0.7
             else:
-                x, y = layout.table_to_world((rng.uniform(-0.27, 0.27), rng.uniform(-0.75, 0.75)))[:2]
+                hx, hy = layout.TABLE_SIZE[0] / 2 - 0.03, layout.TABLE_SIZE[1] / 2 - 0.04
+                x, y = layout.table_to_world((rng.uniform(-hx, hx), rng.uniform(-hy, hy)))[:2]
                 if abs(x - cx) < layout.BOX_OUTER[0] / 2 + radius and \
                         abs(y - cy) < layout.BOX_OUTER[1] / 2 + radius:
                     continue

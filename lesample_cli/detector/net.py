@@ -31,14 +31,14 @@ def _block(cin: int, cout: int) -> nn.Sequential:
 
 
 class CropNet(nn.Module):
-    def __init__(self, n_classes: int, width: int = 32):
+    def __init__(self, n_classes: int, width: int = 16):
         super().__init__()
         w = width
         self.conv = nn.Sequential(_block(4, w), nn.MaxPool2d(2), _block(w, 2 * w), nn.MaxPool2d(2),
                                   _block(2 * w, 4 * w), nn.MaxPool2d(2), _block(4 * w, 4 * w),
                                   nn.AdaptiveAvgPool2d(1), nn.Flatten())
-        self.head = nn.Sequential(nn.Linear(4 * w + N_FEATURES, 128), nn.ReLU(inplace=True),
-                                  nn.Dropout(0.2), nn.Linear(128, n_classes))
+        self.head = nn.Sequential(nn.Linear(4 * w + N_FEATURES, 64), nn.ReLU(inplace=True),
+                                  nn.Dropout(0.2), nn.Linear(64, n_classes))
 
     def forward(self, patches: torch.Tensor, features: torch.Tensor) -> torch.Tensor:
         return self.head(torch.cat([self.conv(patches), features * FEATURE_SCALE], dim=1))

@@ -29,9 +29,9 @@ THREADS = 2
 @dataclass(frozen=True)
 class TrainConfig:
     seed: int = 0
-    train_scenes: int = 3000
-    val_scenes: int = 300
-    epochs: int = 15
+    train_scenes: int = 2500
+    val_scenes: int = 250
+    epochs: int = 10
     batch: int = 128
     lr: float = 3e-3
     workers: int = 2
@@ -62,14 +62,17 @@ def augment(x: torch.Tensor, f: torch.Tensor, gen: torch.Generator):
     offset = 0.10 * torch.randn(n, 1, 1, 1, generator=gen)
     rgb = (rgb * gain + offset + 0.04 * torch.randn(rgb.shape, generator=gen)).clamp(-1, 1)
     x = torch.cat([rgb, mask], dim=1)
-    flip = torch.rand(n, generator=gen) < 0.5
-    x[flip] = x[flip].flip(3)
+    flip = (torch.rand(n, generator=gen) < 0.5).view(n, 1, 1, 1)
+    x = torch.where(flip, x.flip(3), x)
     dy, dx = (int(v) for v in torch.randint(-3, 4, (2,), generator=gen))
     x = torch.roll(x, (dy, dx), dims=(2, 3))
-    side = x.shape[2]
-    for k in torch.nonzero(torch.rand(n, generator=gen) < 0.3).flatten().tolist():
-        y0, x0 = (int(v) for v in torch.randint(0, side - side // 3, (2,), generator=gen))
-        x[k, :, y0:y0 + side // 3, x0:x0 + side // 3] = -1.0
+    side, cut = x.shape[2], x.shape[2] // 3
+    corner = torch.randint(0, side - cut, (n, 2, 1), generator=gen)
+    span = torch.arange(side).view(1, 1, side)
+    inside = (span >= corner) & (span < corner + cut)  # (n, 2, side): rows, columns
+    hole = inside[:, 0, :, None] & inside[:, 1, None, :]
+    hole &= (torch.rand(n, generator=gen) < 0.3).view(n, 1, 1)
+    x = x.masked_fill(hole[:, None], -1.0)
     return x, f * (1 + 0.05 * torch.randn(f.shape, generator=gen))
 
 
