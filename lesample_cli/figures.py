@@ -1,7 +1,7 @@
 """PNG figures in the style of the paper's Figs. 5-7 and 9, one panel per noise model.
 
 Figs. 5-7 (H in 0.3-0.5): bars of planning and execution time, of mistakes, of actions, with
-one standard deviation as error bars. Fig. 9: planning and execution time against H.
+one standard deviation as error bars. Fig. 9: planning and execution time (and here mistakes) against H.
 """
 
 from __future__ import annotations
@@ -20,25 +20,21 @@ def _pyplot():
     return plt
 
 
-def _bars(data: list[Row], metrics: list[tuple[str, str]], ylabel: str, title: str,
-          path: Path) -> Path:
+def _bars(data: list[Row], metrics: list[tuple[str, str]], title: str, path: Path) -> Path:
+    """One row of bar panels per metric (each on its own scale), one column per noise model."""
     plt = _pyplot()
-    panels = noises(data)
-    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6), squeeze=False)
-    methods = ordered_methods(data)
-    width = 0.8 / len(metrics)
-    for ax, noise in zip(axes[0], panels):
-        for k, (metric, label) in enumerate(metrics):
+    panels, methods = noises(data), ordered_methods(data)
+    fig, axes = plt.subplots(len(metrics), len(panels), figsize=(4.2 * len(panels),
+                             3.2 * len(metrics)), squeeze=False)
+    for row, (metric, ylabel) in enumerate(metrics):
+        for ax, noise in zip(axes[row], panels):
             stats = [stat(select(data, m, noise, low_entropy=True), metric) for m in methods]
-            xs = [i + (k - (len(metrics) - 1) / 2) * width for i in range(len(methods))]
-            ax.bar(xs, [s[0] for s in stats], width, yerr=[s[1] for s in stats], capsize=3,
-                   label=label)
-        ax.set_xticks(range(len(methods)), [LABELS.get(m, m) for m in methods], rotation=30,
-                      ha="right", fontsize=8)
-        ax.set_title(f"noise: {noise}", fontsize=9)
-        ax.set_ylabel(ylabel)
-        if len(metrics) > 1:
-            ax.legend(fontsize=7)
+            ax.bar(range(len(methods)), [s[0] for s in stats], 0.6,
+                   yerr=[s[1] for s in stats], capsize=3, color=f"C{row}")
+            ax.set_xticks(range(len(methods)), [LABELS.get(m, m) for m in methods],
+                          rotation=30, ha="right", fontsize=8)
+            ax.set_title(f"noise: {noise}", fontsize=9)
+            ax.set_ylabel(ylabel)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -49,11 +45,12 @@ def _bars(data: list[Row], metrics: list[tuple[str, str]], ylabel: str, title: s
 def _sweep(data: list[Row], path: Path) -> Path:
     plt = _pyplot()
     panels = noises(data)
-    fig, axes = plt.subplots(2, len(panels), figsize=(4.2 * len(panels), 6.4), squeeze=False)
+    fig, axes = plt.subplots(3, len(panels), figsize=(4.2 * len(panels), 9.2), squeeze=False)
     hs = entropies(data)
     for col, noise in enumerate(panels):
         for row, (metric, label) in enumerate((("planning_time", "planning time (s)"),
-                                               ("execution_time", "execution time (s)"))):
+                                               ("execution_time", "execution time (s)"),
+                                               ("mistakes", "mistakes"))):
             ax = axes[row][col]
             for method in ordered_methods(data):
                 stats = [stat(select(data, method, noise, entropy=h), metric) for h in hs]
@@ -63,7 +60,7 @@ def _sweep(data: list[Row], path: Path) -> Path:
             ax.set_ylabel(label)
             ax.set_title(f"noise: {noise}", fontsize=9)
     axes[0][0].legend(fontsize=7)
-    fig.suptitle("Planning and execution time against perceptual entropy (cf. Fig. 9)",
+    fig.suptitle("Planning time, execution time and mistakes against H (cf. Fig. 9)",
                  fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -74,12 +71,12 @@ def _sweep(data: list[Row], path: Path) -> Path:
 def write_figures(data: list[Row], out: Path) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     paths = [
-        _bars(data, [("planning_time", "planning"), ("execution_time", "execution")],
-              "seconds", "Planning and execution time, H in 0.3-0.5 (cf. Fig. 5)",
-              out / "fig5_timing.png"),
-        _bars(data, [("mistakes", "mistakes")], "mistakes per episode",
+        _bars(data, [("planning_time", "planning time (s)"),
+                     ("execution_time", "execution time (s)")],
+              "Planning and execution time, H in 0.3-0.5 (cf. Fig. 5)", out / "fig5_timing.png"),
+        _bars(data, [("mistakes", "mistakes per episode")],
               "Mistakes, H in 0.3-0.5 (cf. Fig. 6)", out / "fig6_mistakes.png"),
-        _bars(data, [("actions", "actions")], "actions per episode",
+        _bars(data, [("actions", "actions per episode")],
               "Actions, H in 0.3-0.5 (cf. Fig. 7)", out / "fig7_actions.png"),
     ]
     if len(entropies(data)) > 1:

@@ -6,7 +6,8 @@ from pathlib import Path
 from typing import Any
 
 from lesample_cli import claims as claims_mod
-from lesample_cli.reporting import entropies, noises, ordered_methods, rows, sweep_table, table1
+from lesample_cli.reporting import (cost_table, entropies, noises, ordered_methods, rows,
+                                    sweep_table, table1)
 
 NOTE = """\
 Times are those the runner records: *planning* is wall-clock time deciding on this machine
@@ -65,7 +66,8 @@ def document(records: list[dict[str, Any]], source: str, figures: list[Path],
            f"Results: `{source}`, {len(data)} episodes"
            + (f", {len(errors)} that ended in an error (left out)" if errors else "") + ".", "",
            "Made with:", "", "```", command or bench_command(records, source),
-           f"lesample report {source} -o <dir>", "```", "", NOTE, ""]
+           f"lesample report {source} -o <dir>", "```", "", NOTE, "",
+           "## What an episode costs (all episodes, this machine)", "", cost_table(data), ""]
     for noise in noises(data):
         out += [f"## Table I, noise model `{noise}` (H in 0.3-0.5)", "", table1(data, noise), "",
                 "Claims of Section VIII, H in 0.3-0.5:", "",

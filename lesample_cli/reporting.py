@@ -47,7 +47,8 @@ def rows(records: Iterable[dict[str, Any]]) -> list[Row]:
                   "actions": r["actions"], "success": float(r["success"]),
                   "planning_time": r["planning_time"],
                   "execution_time": r["motion_time"] + r["robot_time"],
-                  "plan_calls": r["plan_calls"], "timed_out": float(r["timed_out"])}
+                  "plan_calls": r["plan_calls"], "timed_out": float(r["timed_out"]),
+                  "wall_time": r["wall_time"], "decisions": r["decisions"]}
         out.append(Row(rec["method"], rec["scene"], float(rec["entropy"]), rec["noise"],
                        int(rec.get("run", 0)), values))
     return out
@@ -123,4 +124,16 @@ def sweep_table(data: list[Row], noise: str, metric: str, digits: int = 2) -> st
             mean, _ = stat(select(data, method, noise, entropy=h), metric)
             cells.append("-" if mean != mean else f"{mean:.{digits}f}")
         lines.append(f"| {LABELS.get(method, method)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def cost_table(data: list[Row]) -> str:
+    """What an episode costs each method on this machine, over every episode of the file."""
+    lines = ["| Method | episodes | planning time per episode (s) | planner calls | decisions | "
+             "wall time per episode (s) |", "|---|---|---|---|---|---|"]
+    for method in ordered_methods(data):
+        sub = select(data, method)
+        lines.append(f"| {LABELS.get(method, method)} | {len(sub)} "
+                     f"| {cell(sub, 'planning_time', 3)} | {cell(sub, 'plan_calls')} "
+                     f"| {cell(sub, 'decisions')} | {cell(sub, 'wall_time', 3)} |")
     return "\n".join(lines)
