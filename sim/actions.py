@@ -1,0 +1,266 @@
+"""Pick and place with the suction cups, as in the paper (Section VI-D): the grasp is computed
+from the object's pose queried from the simulator, a top-down contact on its top face; a place
+samples poses on the destination's axis-aligned bounding box and takes the first feasible one.
+
+Digit's arm has 4 joints and no wrist, so a contact point fixes the arm up to one swivel
+angle, and the forearm cannot always point straight down: we accept any approach within
+APPROACH_CONE of vertical, the most vertical first. Moves between poses are BiRRT paths
+(sim.motion); the last few centimetres to and from a contact are short joint-space moves,
+checked for collisions like every other state. Every sample is drawn from the episode's
+seeded generator, and every failure comes back as a reason, never an exception.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+
+from sim import digit, layout
+from sim.motion import (CollisionChecker, Held, birrt, interpolate, time_parameterize)
+from sim.stage import DT, Stage
+
+APPROACH_CONE = math.radians(35)  # widest forearm tilt from vertical we accept
+SWIVELS = 24  # swivel angles tried per contact point
+LIFT = 0.10  # m: pre-grasp and pre-place poses stand this high above the contact
+HOVER = 0.004  # m: a placed item is released this far above its surface
+PLACE_SAMPLES = 40  # placement poses sampled per place
+PATH_TRIES = 3  # (contact, configuration) candidates given to BiRRT per action
+ATTACH_TIME = 0.3  # s: the suction seals (ours)
+RELEASE_TIME = 0.4  # s: vent and let the item settle (ours)
+YAW_STAGE_SPEED = 3.0  # rad/s of the cup's yaw stage (ours: Digit has no wrist)
+GRIP_FORCE = 300.0  # N: the suction constraint's strength
+MAX_JUMP = 0.35  # rad: the most one joint may turn between points 2 cm apart on a vertical move
+MARGIN = 0.01  # m: clearance kept from tote walls and neighbours when sampling places
+
+
+@dataclass
+class Grip:
+    obj: str
+    arm: digit.Arm
+    constraint: int
+    held: Held
+
+
+@dataclass
+class Outcome:
+    success: bool
+    failure: str | None = None
+    robot_time: float = 0.0
+    compute_time: float = 0.0
+
+
+class Hands:
+    """The two arms acting on a stage: the joint state they hold, the grip, the clock."""
+
+    def __init__(self, stage: Stage, robot: digit.Digit, rng: np.random.Generator,
+                 on_step=None):
+        self.stage, self.robot, self.rng = stage, robot, rng
+        self.client = stage.client
+        self.q = {side: arm.home() for side, arm in robot.arms.items()}
+        self.grip: Grip | None = None
+        self.on_step = on_step
+        self.robot_time = 0.0
+        self.compute_time = 0.0
+
+    # ---- moving the real (simulated) arm -------------------------------------------
+    def _hold(self) -> None:
+        for side, arm in self.robot.arms.items():
+            digit.set_joints(self.client, arm, self.q[side])
+        if self.grip is not None:
+            orn = digit.cup_pose(self.client, self.grip.arm)[1]
+            child = p.multiplyTransforms([0, 0, 0], p.invertTransform([0, 0, 0], orn)[1],
+                                         [0, 0, 0], self.grip.held.orientation)[1]
+            p.changeConstraint(self.grip.constraint, jointChildPivot=[0, 0, -digit.CUP_LENGTH],
+                               jointChildFrameOrientation=child, maxForce=GRIP_FORCE,
+                               physicsClientId=self.client)
+
+    def _tick(self) -> None:
+        self._hold()
+        if self.on_step is not None:
+            self.on_step()
+
+    def follow(self, arm: digit.Arm, waypoints) -> None:
+        """Drive ``arm`` along ``waypoints`` at the joint speed limits, stepping physics."""
+        traj = time_parameterize(waypoints)
+        t = 0.0
+        while t < traj.duration:
+            t = min(t + DT, traj.duration)
+            self.q[arm.side] = traj.at(t)
+            self._tick()
+            p.stepSimulation(physicsClientId=self.client)
+        self.robot_time += traj.duration
+
+    def dwell(self, seconds: float) -> None:
+        for _ in range(max(1, int(round(seconds / DT)))):
+            self._tick()
+            p.stepSimulation(physicsClientId=self.client)
+        self.robot_time += seconds
+
+    def checker(self, arm: digit.Arm, ignore=()) -> CollisionChecker:
+        """A checker with both arms where they are and the held item on ``arm``."""
+        held = self.grip.held if self.grip is not None and self.grip.arm is arm else None
+        other = [a for a in self.robot.arms.values() if a is not arm]
+        for a in other:
+            digit.set_joints(self.client, a, self.q[a.side])
+        return CollisionChecker(self.client, arm, held, set(ignore))
+
+    def arms_by_distance(self, point) -> list[digit.Arm]:
+        arms = list(self.robot.arms.values())
+        return sorted(arms, key=lambda a: float(np.linalg.norm(a.shoulder[:2] - point[:2])))
+
+    # ---- configurations ---------------------------------------------------------------
+    def configurations(self, arm: digit.Arm, contact):
+        """(vertical path up from the contact, joints at the contact) pairs: swivels within
+        the cone, most vertical first (the rest in a seeded order)."""
+        swivels = self.rng.uniform(-math.pi, math.pi, SWIVELS)
+        dirs = [d for d in digit.approach_directions(arm, contact, swivels)
+                if math.acos(max(-1.0, min(1.0, -d[2]))) <= APPROACH_CONE]
+        dirs.sort(key=lambda d: -d[2])
+        for d in dirs:
+            for q_at in digit.ik_solutions(arm, contact, d):
+                path = vertical_path(arm, contact, q_at)
+                if path is not None:
+                    yield path, q_at
+
+    def _timed(self, fn, *args):
+        tick = time.perf_counter()
+        try:
+            return fn(*args)
+        finally:
+            self.compute_time += time.perf_counter() - tick
+
+    def restore(self, arm: digit.Arm) -> None:
+        """Put the arms, and the held item, back where they are after checking others."""
+        self.checker(arm).valid(self.q[arm.side])
+        self._hold()
+
+    def plan_to(self, arm: digit.Arm, candidates, touching=()):
+        """The first (up, at, extra) candidate, ``up`` the vertical path from the contact to
+        the pose above it, that is collision-free and whose top BiRRT reaches from where the
+        arm is: (path, up, extra), or the reason there is none."""
+        tries, reason = 0, "no configuration within the approach cone"
+        try:
+            for up, q_at, extra in candidates:
+                reason = "every configuration collides"
+                if not self.checker(arm).valid(up[-1]):
+                    continue
+                near = self.checker(arm, touching)
+                if not all(near.edge_valid(a, b) for a, b in zip(up, up[1:])):
+                    continue
+                path = birrt(self.checker(arm), self.q[arm.side], up[-1])
+                tries += 1
+                if path is not None:
+                    return path, up, extra
+                reason = "BiRRT found no path"
+                if tries >= PATH_TRIES:
+                    break
+            return reason
+        finally:
+            self.restore(arm)
+
+    # ---- the actions --------------------------------------------------------------------
+    def pick(self, obj: str) -> Outcome:
+        """Suction onto the top of ``obj`` at its simulator pose, lift it LIFT clear."""
+        start = (self.robot_time, self.compute_time)
+        position, _ = self.stage.pose(obj)
+        lo, hi = self.stage.aabb(obj)
+        contact = np.array([position[0], position[1], hi[2]])
+        body = self.stage.bodies[obj]
+        touching = {c[2] for c in p.getContactPoints(bodyA=body, physicsClientId=self.client)}
+        reasons = []
+        for arm in self.arms_by_distance(contact):
+            cands = ((up, at, None) for up, at in self.configurations(arm, contact))
+            found = self._timed(self.plan_to, arm, cands, {body})
+            if isinstance(found, str):
+                reasons.append(f"{arm.side} arm: {found}")
+                continue
+            path, up, _ = found
+            self.follow(arm, path)
+            self.follow(arm, up[::-1])
+            self._attach(obj, arm, hi[2] - lo[2])
+            self.dwell(ATTACH_TIME)
+            self.follow(arm, up)
+            return self._done(start)
+        return self._done(start, f"cannot pick {obj}: " + "; ".join(reasons))
+
+    def _attach(self, obj: str, arm: digit.Arm, height: float) -> None:
+        body = self.stage.bodies[obj]
+        _, orn = self.stage.pose(obj)
+        yaw = p.getEulerFromQuaternion(orn)[2]
+        level = p.getQuaternionFromEuler((0, 0, yaw))
+        cid = p.createConstraint(body, -1, arm.body, digit.CUP_LINK, p.JOINT_FIXED, [0, 0, 0],
+                                 [0, 0, height / 2], [0, 0, -digit.CUP_LENGTH],
+                                 physicsClientId=self.client)
+        self.grip = Grip(obj, arm, cid, Held(body, height, level))
+        self._hold()
+
+    def _done(self, start, failure: str | None = None) -> Outcome:
+        return Outcome(failure is None, failure, self.robot_time - start[0],
+                       self.compute_time - start[1])
+
+    def place(self, spots) -> Outcome:
+        """Lower the held item onto the first feasible of ``spots`` (x, y, bottom z, yaw),
+        release it, retreat and go home."""
+        start = (self.robot_time, self.compute_time)
+        grip = self.grip
+        if grip is None:
+            return self._done(start, "the hand is empty")
+        arm, held = grip.arm, grip.held
+        original = held.orientation
+
+        def candidates():
+            for x, y, bottom, yaw in spots:
+                held.orientation = p.getQuaternionFromEuler((0, 0, yaw))
+                contact = (x, y, bottom + held.height + HOVER)
+                for up, q_at in self.configurations(arm, contact):
+                    yield up, q_at, yaw
+                    break
+
+        found = self._timed(self.plan_to, arm, candidates())
+        if isinstance(found, str):
+            held.orientation = original
+            self.restore(arm)
+            return self._done(start, f"cannot place {grip.obj}: {found}")
+        path, up, yaw = found
+        turn = abs(_wrap(yaw - p.getEulerFromQuaternion(original)[2]))
+        held.orientation = p.getQuaternionFromEuler((0, 0, yaw))
+        self.dwell(turn / YAW_STAGE_SPEED)
+        self.follow(arm, path)
+        self.follow(arm, up[::-1])
+        self.release()
+        self.follow(arm, up)
+        self.go_home(arm)
+        return self._done(start)
+
+    def release(self) -> None:
+        p.removeConstraint(self.grip.constraint, physicsClientId=self.client)
+        self.grip = None
+        self.dwell(RELEASE_TIME)
+
+    def go_home(self, arm: digit.Arm) -> bool:
+        path = self._timed(birrt, self.checker(arm), self.q[arm.side], arm.home())
+        self.restore(arm)
+        if path is None:
+            return False
+        self.follow(arm, path)
+        return True
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+def vertical_path(arm: digit.Arm, contact, q_at, steps: int = 5):
+    """Joint waypoints that raise the contact point LIFT straight up from ``q_at``, each found
+    from the one before; None where the arm cannot follow the line."""
+    path = [np.asarray(q_at, float)]
+    for k in range(1, steps + 1):
+        q = digit.move_contact(arm, path[-1], np.asarray(contact, float) + [0, 0, LIFT * k / steps])
+        if q is None or np.max(np.abs(q - path[-1])) > MAX_JUMP:
+            return None
+        path.append(q)
+    return path

@@ -1,0 +1,182 @@
+"""Arm motion: joint-space BiRRT (OMPL's RRTConnect) with pybullet collision checking, path
+simplification, and time-parameterisation at Digit's joint speed limits.
+
+The paper plans its pick and place motions with BiRRT (Section VI-D, "Continuous Variables").
+A state is valid when the arm, and the item it holds, touch nothing: not the table, the tote,
+the other items, the torso or the other arm. Each arm is its own pybullet body, so one
+collision pass answers all of that; an arm cannot hit itself within its joint limits (the
+elbow cannot fold back past the upper arm), and the held item is a body of its own.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as p
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+from sim.digit import CUP_LINK, LIMITS, SPEEDS, Arm, cup_pose, set_joints
+
+ou.setLogLevel(ou.LogLevel.LOG_NONE)
+
+PENETRATION = 1e-3  # m: contacts deeper than this are collisions
+PLAN_TIME = 1.0  # s of RRTConnect search per query before giving up
+CHECK_STEP = 0.04  # rad: the longest joint step between checked states on an edge
+GRIP_LINKS = (3, CUP_LINK)  # forearm and cup: the held item touches them by design
+
+_seeded = False
+
+
+def seed_ompl(seed: int) -> None:
+    """Seed OMPL's sampler once per process (OMPL allows only that: later worlds in the
+    same process continue the sequence, so a process's runs stay reproducible)."""
+    global _seeded
+    if not _seeded:
+        ou.RNG.setSeed(int(seed) + 1)  # OMPL reads a seed of 0 as "pick one"
+        _seeded = True
+
+
+@dataclass
+class Held:
+    """An item carried on the cup: the cup's contact point is the centre of its top face and
+    the gimbal keeps it at ``orientation`` in the world."""
+    body: int
+    height: float
+    orientation: tuple[float, float, float, float]
+
+    def pose_at(self, contact) -> tuple[list[float], tuple]:
+        return [contact[0], contact[1], contact[2] - self.height / 2], self.orientation
+
+
+@dataclass
+class CollisionChecker:
+    client: int
+    arm: Arm
+    held: Held | None = None
+    ignore: set[int] = field(default_factory=set)  # bodies contact with which is allowed
+    checks: int = 0
+
+    def place_held(self) -> None:
+        if self.held is not None:
+            position, orientation = self.held.pose_at(cup_pose(self.client, self.arm)[0])
+            p.resetBasePositionAndOrientation(self.held.body, position, orientation,
+                                              physicsClientId=self.client)
+
+    def valid(self, q) -> bool:
+        self.checks += 1
+        set_joints(self.client, self.arm, q)
+        self.place_held()
+        p.performCollisionDetection(physicsClientId=self.client)
+        held = self.held.body if self.held is not None else None
+        for c in p.getContactPoints(bodyA=self.arm.body, physicsClientId=self.client):
+            if c[8] < -PENETRATION and c[2] not in self.ignore and not (
+                    c[2] == held and c[3] in GRIP_LINKS):
+                return False
+        if held is None:
+            return True
+        for c in p.getContactPoints(bodyA=held, physicsClientId=self.client):
+            if c[8] < -PENETRATION and c[2] not in self.ignore and c[2] != self.arm.body:
+                return False
+        return True
+
+    def edge_valid(self, a, b) -> bool:
+        return all(self.valid(q) for q in interpolate(a, b)[1:])
+
+
+def interpolate(a, b, step: float = CHECK_STEP) -> list[np.ndarray]:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+    return [a + (b - a) * k / n for k in range(n + 1)]
+
+
+def path_states(waypoints, step: float = CHECK_STEP) -> list[np.ndarray]:
+    """Every state a path passes through, at most ``step`` rad apart."""
+    states = [np.asarray(waypoints[0], float)]
+    for a, b in zip(waypoints, waypoints[1:]):
+        states += interpolate(a, b, step)[1:]
+    return states
+
+
+def _space() -> ob.RealVectorStateSpace:
+    space = ob.RealVectorStateSpace(4)
+    bounds = ob.RealVectorBounds(4)
+    for j in range(4):
+        bounds.setLow(j, -float(LIMITS[j]))
+        bounds.setHigh(j, float(LIMITS[j]))
+    space.setBounds(bounds)
+    return space
+
+
+def _state(space, q):
+    state = space.allocState()
+    for j in range(4):
+        state[j] = float(q[j])
+    return state
+
+
+def birrt(checker: CollisionChecker, start, goal, time_limit: float = PLAN_TIME):
+    """A collision-free joint path from ``start`` to ``goal`` (RRTConnect, then shortcut
+    simplification), or None. The arm is left at ``start``."""
+    space = _space()
+    setup = og.SimpleSetup(space)
+    setup.setStateValidityChecker(lambda s: checker.valid([s[0], s[1], s[2], s[3]]))
+    setup.getSpaceInformation().setStateValidityCheckingResolution(
+        CHECK_STEP / space.getMaximumExtent())
+    setup.setStartAndGoalStates(_state(space, start), _state(space, goal))
+    setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
+    solved = setup.solve(time_limit)
+    path = None
+    if solved and setup.haveExactSolutionPath():
+        setup.simplifySolution(0.05)
+        sol = setup.getSolutionPath()
+        path = [np.array([sol.getState(i)[j] for j in range(4)])
+                for i in range(sol.getStateCount())]
+    checker.valid(start)
+    return path
+
+
+@dataclass
+class Trajectory:
+    """Waypoints and the times the arm passes them; between them every joint moves at a
+    constant rate, the slowest joint of each segment at its speed limit (FACTS.md)."""
+    waypoints: list[np.ndarray]
+    times: list[float]
+
+    @property
+    def duration(self) -> float:
+        return self.times[-1]
+
+    def at(self, t: float) -> np.ndarray:
+        k = int(np.searchsorted(self.times, t, side="right")) - 1
+        if k >= len(self.waypoints) - 1:
+            return self.waypoints[-1]
+        k = max(k, 0)
+        span = self.times[k + 1] - self.times[k]
+        s = (t - self.times[k]) / span if span > 0 else 1.0
+        return self.waypoints[k] + s * (self.waypoints[k + 1] - self.waypoints[k])
+
+
+def time_parameterize(waypoints, speed_scale: float = 1.0) -> Trajectory:
+    times = [0.0]
+    for a, b in zip(waypoints, waypoints[1:]):
+        times.append(times[-1] + float(np.max(np.abs(b - a) / (SPEEDS * speed_scale))))
+    return Trajectory([np.asarray(w, float) for w in waypoints], times)
+
+
+@dataclass
+class MotionStats:
+    """Wall time spent planning, for Observation.compute_time."""
+    seconds: float = 0.0
+    queries: int = 0
+
+    def timed(self, fn, *args, **kwargs):
+        tick = time.perf_counter()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            self.seconds += time.perf_counter() - tick
+            self.queries += 1

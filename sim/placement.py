@@ -1,0 +1,81 @@
+"""Placement poses sampled on a destination's axis-aligned bounding box (Section VI-D): a free
+box slot for pack-heavy, the top of the packed item for pack-light, free table for put-down.
+
+Each sampler yields (x, y, bottom z, yaw) for the held item's centre, the destination's
+centre first, then seeded uniform samples; the caller takes the first the arm can reach
+without collision (the paper's "first sampled legal placement pose").
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from lesample_cli.catalogue import ItemClass
+from sim import layout
+from sim.actions import MARGIN, PLACE_SAMPLES
+from sim.stage import Stage, slot_centres
+
+
+def footprint(item: ItemClass, yaw: float) -> tuple[float, float]:
+    """Half extents along x and y of ``item`` turned by ``yaw``."""
+    sx, sy, _ = item.size
+    if item.shape == "cylinder":
+        return sx / 2, sy / 2
+    c, s = abs(math.cos(yaw)), abs(math.sin(yaw))
+    return (c * sx + s * sy) / 2, (s * sx + c * sy) / 2
+
+
+def _yaws(item: ItemClass, yaw: float, room: tuple[float, float]) -> list[float]:
+    """Axis-aligned yaws, nearest to ``yaw`` first, at which ``item`` fits half extents
+    ``room``; the item's own yaw for a cylinder."""
+    if item.shape == "cylinder":
+        return [yaw]
+    options = sorted((0.0, math.pi / 2, -math.pi / 2, math.pi),
+                     key=lambda a: abs((a - yaw + math.pi) % (2 * math.pi) - math.pi))
+    fits = [a for a in options if all(f <= r for f, r in zip(footprint(item, a), room))]
+    return fits[:1] or [yaw]
+
+
+def _in_rect(rng, centre, half, n: int):
+    yield centre[0], centre[1]
+    for _ in range(n - 1):
+        yield tuple(np.asarray(centre) + rng.uniform(-1, 1, 2) * np.maximum(half, 0.0))
+
+
+def slot_spots(stage: Stage, slot: int, item: ItemClass, yaw: float, rng):
+    """Anywhere in the slot's cell where the held item fits."""
+    room = np.array(layout.slot_size(stage.box_slots)) / 2 - MARGIN
+    yaw = _yaws(item, yaw, tuple(room))[0]
+    slack = room - footprint(item, yaw)
+    for x, y in _in_rect(rng, slot_centres(stage)[slot - 1], slack, PLACE_SAMPLES):
+        yield x, y, layout.box_floor_z(), yaw
+
+
+def top_spots(stage: Stage, below: str, item: ItemClass, yaw: float, rng):
+    """On the top face of ``below`` (its AABB), the held item's centre over its middle
+    half and its footprint inside the tote."""
+    lo, hi = stage.aabb(below)
+    centre, half = (lo[:2] + hi[:2]) / 2, (hi[:2] - lo[:2]) / 4
+    fx, fy = footprint(item, yaw)
+    x0, x1, y0, y1 = stage.tote_inner()
+    for x, y in _in_rect(rng, centre, half, PLACE_SAMPLES):
+        if x0 + fx + MARGIN <= x <= x1 - fx - MARGIN and y0 + fy + MARGIN <= y <= y1 - fy - MARGIN:
+            yield x, y, hi[2], yaw
+
+
+def table_spots(stage: Stage, item: ItemClass, yaw: float, side: float, held: str, rng):
+    """Free table on the arm's side of the tote: clear of every other item and the tote."""
+    fx, fy = footprint(item, yaw)
+    tx, ty = layout.TABLE_CENTER
+    hx, hy = layout.TABLE_SIZE[0] / 2 - fx - MARGIN, layout.TABLE_SIZE[1] / 2 - fy - MARGIN
+    boxes = [stage.aabb(o) for o in stage.bodies if o != held]
+    x0, x1, y0, y1 = stage.tote_inner()
+    wall = layout.BOX_WALL + MARGIN
+    boxes.append((np.array([x0 - wall, y0 - wall]), np.array([x1 + wall, y1 + wall])))
+    for _ in range(PLACE_SAMPLES * 5):
+        x, y = tx + rng.uniform(-hx, hx), ty + side * rng.uniform(0.0, hy)
+        if all(x + fx + MARGIN < lo[0] or x - fx - MARGIN > hi[0] or
+               y + fy + MARGIN < lo[1] or y - fy - MARGIN > hi[1] for lo, hi in boxes):
+            yield x, y, layout.TABLE_TOP_Z, yaw

@@ -1,0 +1,165 @@
+"""The physical simulator: a Digit-like robot with suction cups packs the groceries in pybullet
+(Section VI-D of the paper), behind the Executor protocol of lesample_cli.world.
+
+Each action is checked against the true world first (grocery.violation with the true
+weights, as the symbolic simulator does), then carried out physically: BiRRT arm motions,
+suction grasps from the simulator's object poses, placements sampled on the destination's
+bounding box. The observation's scene graph is read back from the physical poses. Its
+robot_time is the simulated duration of the motions; its compute_time the wall time spent on
+inverse kinematics, placement sampling and motion planning.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+from typing import Callable
+
+import numpy as np
+import pybullet as p
+
+from lesample_cli.catalogue import Catalogue, default_catalogue
+from lesample_cli.grocery import Action, slot_number, violation
+from lesample_cli.scene import Scene
+from lesample_cli.scenegraph import BOX, HAND, TABLE
+from lesample_cli.world import Observation
+from sim import digit, layout, placement
+from sim.actions import Hands
+from sim.motion import seed_ompl
+from sim.recording import Recorder, write_snapshot
+from sim.stage import DT, SETTLE_TIME, build_stage, derive_graph, physical_errors
+
+# Who names the item in the hand: (object id, true class) -> class. The paper's Validate
+# sees the true class; a noisy in-hand classifier can be passed instead.
+Identify = Callable[[str, str], str]
+
+
+def true_class(obj: str, cls: str) -> str:
+    return cls
+
+
+class PybulletWorld:
+    name = "pybullet"
+
+    def __init__(self, scene: Scene, catalogue: Catalogue | None = None, *, gui: bool = False,
+                 record: str | None = None, snapshot: str | None = None, seed: int = 0,
+                 identify: Identify = true_class):
+        self.catalogue = catalogue or default_catalogue()
+        self.initial, self.classes = scene, scene.classes
+        self.heavy = {o: self.catalogue.is_heavy(c) for o, c in self.classes.items()}
+        self.snapshot, self.identify, self.gui = snapshot, identify, gui
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        p.setGravity(0, 0, -9.81, physicsClientId=self.client)
+        p.setTimeStep(DT, physicsClientId=self.client)
+        seed_ompl(seed)
+        self.robot = digit.build_digit(self.client)
+        self.stage = build_stage(self.client, scene, self.catalogue)
+        self.bodies = self.stage.bodies
+        self.rng = np.random.default_rng(seed)
+        self.recorder = Recorder(self.client, record, DT) if record else None
+        self.hands = Hands(self.stage, self.robot, self.rng, on_step=self._on_step)
+        self._resume(scene)
+        self.hands.dwell(SETTLE_TIME)
+        self.hands.robot_time = 0.0
+        self.graph = derive_graph(self.stage, self.held)
+
+    def _on_step(self) -> None:
+        if self.recorder is not None:
+            self.recorder.tick()
+        if self.gui:
+            time.sleep(DT)
+
+    def _resume(self, scene: Scene) -> None:
+        """Arm joints, and an item in the hand, as a previous run's scene left them."""
+        for side, q in (scene.extra.get("arms") or {}).items():
+            if side in self.hands.q and len(q) == 4:
+                self.hands.q[side] = np.clip(np.array(q, float), -digit.LIMITS, digit.LIMITS)
+        held = next((i.id for i in scene.items if i.on == HAND), None)
+        if held is None:
+            return
+        arm = self.robot.arms[scene.extra.get("held_by", "right")]
+        self.hands._hold()
+        contact, _ = digit.cup_pose(self.client, arm)
+        height = self.catalogue[self.classes[held]].size[2]
+        p.resetBasePositionAndOrientation(self.bodies[held], contact - [0, 0, height / 2],
+                                          [0, 0, 0, 1], physicsClientId=self.client)
+        self.hands._attach(held, arm, height)
+
+    @property
+    def held(self) -> str | None:
+        return self.hands.grip.obj if self.hands.grip is not None else None
+
+    def item_pose(self, obj: str):
+        """World position and orientation (quaternion x, y, z, w) of item ``obj``."""
+        pos, orn = p.getBasePositionAndOrientation(self.bodies[obj], physicsClientId=self.client)
+        return tuple(pos), tuple(orn)
+
+    # ---- Executor -------------------------------------------------------------------
+    def execute(self, action: Action) -> Observation:
+        why = violation(self.graph, action, self.heavy)
+        if why is not None:
+            return Observation(str(action), False, failure=why, graph=self.graph)
+        obj = action.obj
+        outcome = self.hands.pick(obj) if action.is_pick else self.hands.place(self._spots(action))
+        self.graph = derive_graph(self.stage, self.held)
+        failure = outcome.failure
+        expected = self._expected(action)
+        if failure is None and (self.graph.support[obj], self.graph.slot.get(obj)) != expected:
+            failure = (f"{obj} ended on {self.graph.support[obj]}, not on {expected[0]}"
+                       + (f" slot {expected[1]}" if expected[1] else ""))
+        seen = self.identify(obj, self.classes[obj]) if action.is_pick and failure is None else None
+        return Observation(str(action), failure is None, picked_class=seen, failure=failure,
+                           robot_time=outcome.robot_time, compute_time=outcome.compute_time,
+                           graph=self.graph)
+
+    @staticmethod
+    def _expected(action: Action) -> tuple[str, int | None]:
+        if action.is_pick:
+            return HAND, None
+        return {"put-down": (TABLE, None),
+                "pack-heavy": (BOX, slot_number(action.args[-1]) if action.name == "pack-heavy"
+                               else None)}.get(action.name, (action.args[-1], None))
+
+    def _spots(self, action: Action):
+        obj = action.obj
+        item = self.catalogue[self.classes[obj]]
+        yaw = p.getEulerFromQuaternion(self.hands.grip.held.orientation)[2]
+        if action.name == "pack-heavy":
+            slot = slot_number(action.args[1])
+            return placement.slot_spots(self.stage, slot, item, yaw, self.rng)
+        if action.name == "pack-light":
+            return placement.top_spots(self.stage, action.args[1], item, yaw, self.rng)
+        side = self.hands.grip.arm.sign
+        return placement.table_spots(self.stage, item, yaw, side, obj, self.rng)
+
+    def scene(self) -> Scene:
+        items = []
+        for item in self.initial.items:
+            pos, orn = self.item_pose(item.id)
+            on = self.graph.support[item.id]
+            tx, ty = pos[0] - layout.TABLE_CENTER[0], pos[1] - layout.TABLE_CENTER[1]
+            items.append(replace(item, on=on, slot=self.graph.slot.get(item.id),
+                                 xy=(tx, ty) if on == TABLE else None,
+                                 yaw=p.getEulerFromQuaternion(orn)[2], pose=(*pos, *orn)))
+        extra = dict(self.initial.extra)
+        extra["arms"] = {s: [round(float(v), 6) for v in q] for s, q in self.hands.q.items()}
+        extra.pop("held_by", None)
+        if self.hands.grip is not None:
+            extra["held_by"] = self.hands.grip.arm.side
+        return replace(self.initial, items=tuple(items), extra=extra)
+
+    def judge(self) -> list[str]:
+        return physical_errors(self.stage, self.held)
+
+    def close(self) -> None:
+        if self.client is None:
+            return
+        try:
+            if self.recorder is not None:
+                self.recorder.close()
+            if self.snapshot:
+                write_snapshot(self.client, self.snapshot, self.stage.box_xy)
+        finally:
+            if p.isConnected(self.client):
+                p.disconnect(self.client)
+            self.client = None
