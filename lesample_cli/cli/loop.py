@@ -33,13 +33,17 @@ from lesample_cli.world import SIMULATORS
 @click.option("--search", default=None, help="Fast Downward search string.")
 @click.option("--alias", default=None, help="Fast Downward alias instead of --search.")
 @click.option("--planner", "driver", default=None, help="A fast-downward.py to use.")
+@click.option("--fd", type=click.Choice(["inprocess", "driver"]), default="inprocess",
+              show_default=True,
+              help="inprocess: FD's translator in this process, its search binary as a "
+                   "subprocess; driver: a fast-downward.py call per plan. Same plans.")
 @click.option("--gui", is_flag=True, help="pybullet: open the simulator's window.")
 @click.option("--record", default=None, help="pybullet: record a video (.mp4 or .gif).")
 @click.option("--snapshot", default=None, help="pybullet: a PNG of the final box.")
 @click.option("--quiet", "-q", is_flag=True, help="Only the summary.")
 def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: str,
          perception: str, timeout: float, json_out: str | None, search: str | None,
-         alias: str | None, driver: str | None, gui: bool, record: str | None,
+         alias: str | None, driver: str | None, fd: str, gui: bool, record: str | None,
          snapshot: str | None, quiet: bool) -> None:
     """Pack a scene with a method, replanning after every failed Validate.
 
@@ -56,7 +60,8 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
         if sim == "pybullet" else {}
     config = EpisodeConfig(scene=scene, entropy=entropy, method=method, noise=noise, seed=seed,
                            sim=sim, perception=perception, timeout=timeout,
-                           planner=PlannerOptions(search=search, alias=alias, driver=driver),
+                           planner=PlannerOptions(search=search, alias=alias, driver=driver,
+                                                  inprocess=fd == "inprocess"),
                            sim_options=sim_options)
     console = Console(stderr=True)
     title = f"{method} on {scene}  H = {entropy}"
