@@ -98,7 +98,10 @@ def test_preferred_actions_only_pack_by_the_observed_weight(catalogue):
     state = model.state(_graph(), {"a": "pudding_box", "b": "pudding_box", "c": "sugar_box"})
     assert model.actions(state) == [Action("pack-light", ("a", "c"))]
     everything = PackingModel(catalogue.heavy_classes, preferred=False).actions(state)
-    assert Action("put-down", ("a",)) in everything and len(everything) == 3
+    assert everything == [Action("pack-light", ("a", "c")), Action("put-down", ("a",))]
+    empty = model.state(_graph().moved("a", "table"), dict(state.classes))
+    assert Action("unpack", ("c", "slot1")) in PackingModel(catalogue.heavy_classes,
+                                                            preferred=False).actions(empty)
 
 
 def test_bpstream_particle_filter():

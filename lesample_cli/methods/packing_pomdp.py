@@ -55,7 +55,7 @@ class PackingModel:
 
     def __init__(self, heavy_classes: set[str], preferred: bool = True):
         self.heavy_classes = heavy_classes
-        self.preferred = preferred  # False: every structurally possible action, as a check
+        self.preferred = preferred  # False: (nearly) every possible action, to measure the narrowing
 
     def state(self, graph: SceneGraph, hypothesis: Mapping[str, str]) -> PackingState:
         return PackingState(graph, tuple(sorted(hypothesis.items())))
@@ -86,7 +86,7 @@ class PackingModel:
         """The preferred actions in ``state``; they depend only on what has been observed
         (the structure, and the class of the item in the hand)."""
         if not self.preferred:
-            return _all_actions(state.graph)
+            return _all_actions(state, self.heavy_classes)
         return self._preferred_actions(state)
 
     def _preferred_actions(self, state: PackingState) -> list[Action]:
@@ -136,13 +136,17 @@ def _pick(graph: SceneGraph, obj: str) -> Action:
     return Action("unstack", (obj, below))
 
 
-def _all_actions(graph: SceneGraph) -> list[Action]:
-    """Every action whose structural preconditions hold (weights aside)."""
+def _all_actions(state: PackingState, heavy_classes: set[str]) -> list[Action]:
+    """Every action whose preconditions hold, except packs that the held item's observed
+    weight rules out (they would fail at no cost in time and stall the episode)."""
+    graph = state.graph
     held = graph.held
     if held is None:
         picks = [_pick(graph, o) for o in graph.objects if graph.is_clear(o)]
         return picks or [DONE]
-    places = [Action("pack-heavy", (held, slot_name(s))) for s in graph.free_slots()]
-    places += [Action("pack-light", (held, y)) for y in graph.objects
-               if y != held and graph.is_packed(y) and graph.is_clear(y)]
+    if state.cls(held) in heavy_classes:
+        places = [Action("pack-heavy", (held, slot_name(s))) for s in graph.free_slots()]
+    else:
+        places = [Action("pack-light", (held, y)) for y in graph.objects
+                  if y != held and graph.is_packed(y) and graph.is_clear(y)]
     return places + [Action("put-down", (held,))]
