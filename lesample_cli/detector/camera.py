@@ -66,6 +66,16 @@ class Frame:
     def mask(self, k: int) -> np.ndarray:
         return self.instances == k
 
+    def pixels(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Rows and columns of instance ``k``'s pixels (one sort of the mask, then cached)."""
+        if getattr(self, "_starts", None) is None:
+            flat = self.instances.ravel()
+            self._order = np.argsort(flat, kind="stable")
+            counts = np.bincount(flat, minlength=len(self.names) + 1)
+            self._starts = np.concatenate([[0], np.cumsum(counts)])
+        idx = self._order[self._starts[k]:self._starts[k + 1]]
+        return np.divmod(idx, self.instances.shape[1])
+
 
 def render(client: int, bodies: dict[str, int], cam: CameraPose,
            light: dict | None = None) -> Frame:
@@ -91,9 +101,10 @@ def render(client: int, bodies: dict[str, int], cam: CameraPose,
     return Frame(rgba[..., :3].copy(), depth, instances, names, intrinsics(cam), cam_to_world(cam))
 
 
-def world_points(frame: Frame, mask: np.ndarray) -> np.ndarray:
-    """The (N, 3) world points of the pixels in ``mask`` (pixel centres back-projected)."""
-    v, u = np.nonzero(mask)
+def world_points(frame: Frame, pixels) -> np.ndarray:
+    """The (N, 3) world points of ``pixels`` (a boolean mask, or rows and columns), each
+    pixel's centre back-projected through the depth."""
+    v, u = np.nonzero(pixels) if isinstance(pixels, np.ndarray) else pixels
     z = frame.depth[v, u].astype(float)
     K = frame.K
     x = (u + 0.5 - K[0, 2]) * z / K[0, 0]

@@ -1,5 +1,7 @@
 """Instance crops for the classifier: a square patch around each instance mask, resized to
 CROP x CROP, with the mask as a fourth channel, and three metric size features from depth.
+Pixels of other instances and of the background are blacked out, so an item half hidden
+under another is judged by what is seen of it, not by the item on top.
 
 Pure numpy (no torch, no pybullet): the same code cuts training crops and inference crops.
 """
@@ -39,8 +41,7 @@ def _resize(patch: np.ndarray) -> np.ndarray:
     return fine.reshape(CROP, 4, CROP, 4, -1).mean(axis=(1, 3))
 
 
-def _square(mask: np.ndarray) -> tuple[int, int, int, int]:
-    v, u = np.nonzero(mask)
+def _square(v: np.ndarray, u: np.ndarray) -> tuple[int, int, int, int]:
     cy, cx = (v.min() + v.max()) / 2, (u.min() + u.max()) / 2
     half = max(v.max() - v.min(), u.max() - u.min(), 4) * (0.5 + PAD)
     return int(cy - half), int(cy + half) + 1, int(cx - half), int(cx + half) + 1
@@ -55,10 +56,9 @@ def _padded(image: np.ndarray, top: int, bottom: int, left: int, right: int) -> 
     return out
 
 
-def features(frame: Frame, mask: np.ndarray) -> np.ndarray:
+def features(frame: Frame, v: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Metric size of what is seen: bounding-box width and height, and sqrt of the area,
     each converted from pixels to metres at the instance's median depth."""
-    v, u = np.nonzero(mask)
     metres_per_pixel = float(np.median(frame.depth[v, u])) / frame.K[0, 0]
     return np.array([(u.max() - u.min() + 1), (v.max() - v.min() + 1), np.sqrt(len(v))],
                     dtype=np.float32) * metres_per_pixel
@@ -66,15 +66,15 @@ def features(frame: Frame, mask: np.ndarray) -> np.ndarray:
 
 def crop_instance(frame: Frame, k: int) -> Crop | None:
     """The crop of instance ``k``, or None when too little of it is visible."""
-    mask = frame.mask(k)
-    pixels = int(mask.sum())
-    if pixels < min_pixels(frame):
+    v, u = frame.pixels(k)
+    if len(v) < min_pixels(frame):
         return None
-    box = _square(mask)
-    stacked = np.concatenate([frame.rgb, mask[..., None].astype(np.uint8) * 255], axis=2)
-    patch = _resize(_padded(stacked, *box))
+    box = _square(v, u)
+    mine = _padded(frame.instances, *box) == k
+    rgb = _padded(frame.rgb, *box) * mine[..., None]  # only the instance's own pixels
+    patch = _resize(np.concatenate([rgb, mine[..., None].astype(np.uint8) * 255], axis=2))
     return Crop(frame.names[k - 1], np.clip(patch + 0.5, 0, 255).astype(np.uint8),
-                features(frame, mask), pixels)
+                features(frame, v, u), len(v))
 
 
 def crops(frame: Frame) -> list[Crop]:

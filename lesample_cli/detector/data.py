@@ -74,7 +74,7 @@ class ClutterStage:
             self.p.resetBasePositionAndOrientation(body, PARK, (0, 0, 0, 1),
                                                    physicsClientId=self.client)
         chosen = rng.choice(len(self.pool), size=int(rng.integers(3, 10)), replace=False)
-        placed: list[tuple[float, float, float, float]] = []  # x, y, top z, radius
+        placed: list[tuple] = []  # per stack: x, y, top z, footprint radius, yaw
         bodies = {}
         for n, k in enumerate(chosen):
             cls, body = self.pool[k]
@@ -83,32 +83,38 @@ class ClutterStage:
         return bodies
 
     def _place(self, rng, item, body, placed) -> bool:
-        sx, sy, sz = item.size
-        quat, height, radius = self._pose(rng, item)
+        """Put ``item`` on a free spot of the table or the tote floor, or on top of a stack
+        (then half of the time squared up with the item below, as scenes stack them)."""
+        roll, yaw, height, radius = self._pose(rng, item)
         mode = rng.random()
         if mode < 0.3 and placed:
-            x0, y0, z0, r0 = placed[int(rng.integers(len(placed)))]
-            x, y, base = x0 + rng.normal(0, 0.015), y0 + rng.normal(0, 0.015), z0
+            k = int(rng.integers(len(placed)))
+            x0, y0, base, r0, yaw0 = placed[k]
+            x, y = x0 + rng.normal(0, 0.015), y0 + rng.normal(0, 0.015)
+            yaw = yaw0 if rng.random() < 0.5 else yaw
+            placed[k] = (x, y, base + height, max(radius, r0), yaw)
         else:
-            xy = self._free_spot(rng, radius, placed, in_box=mode > 0.82)
+            in_box = mode > 0.82
+            xy = self._free_spot(rng, radius, placed, in_box)
             if xy is None:
                 return False
-            (x, y), base = xy, layout.TABLE_TOP_Z + (layout.BOX_WALL if mode > 0.82 else 0.0)
-        placed.append((x, y, base + height, radius))
+            (x, y), base = xy, layout.TABLE_TOP_Z + (layout.BOX_WALL if in_box else 0.0)
+            placed.append((x, y, base + height, radius, yaw))
+        quat = self.p.getQuaternionFromEuler((roll, 0.0, yaw))
         self.p.resetBasePositionAndOrientation(body, (x, y, base + height / 2), quat,
                                                physicsClientId=self.client)
         return True
 
-    def _pose(self, rng, item):
-        """A resting orientation: mostly largest face down, sometimes on a side; any yaw."""
+    @staticmethod
+    def _pose(rng, item):
+        """A resting pose: mostly largest face down, sometimes on a side; any yaw. Returns
+        roll, yaw, height and the radius of the footprint's circle."""
         sx, sy, sz = item.size
-        roll, height = 0.0, sz
-        extent = (sx, sy)
+        roll, height, extent = 0.0, sz, (sx, sy)
         if rng.random() < 0.15:
             roll, height, extent = math.pi / 2, sy, (sx, sz)
         yaw = float(rng.uniform(-math.pi, math.pi))
-        quat = self.p.getQuaternionFromEuler((roll, 0.0, yaw))
-        return quat, height, 0.45 * math.hypot(*extent)
+        return roll, yaw, height, 0.45 * math.hypot(*extent)
 
     def _free_spot(self, rng, radius, placed, in_box: bool):
         cx, cy, _ = layout.table_to_world(layout.BOX_CENTER)
@@ -122,7 +128,7 @@ class ClutterStage:
                 if abs(x - cx) < layout.BOX_OUTER[0] / 2 + radius and \
                         abs(y - cy) < layout.BOX_OUTER[1] / 2 + radius:
                     continue
-            if all(math.hypot(x - px, y - py) > radius + pr for px, py, _, pr in placed):
+            if all(math.hypot(x - px, y - py) > radius + pr for px, py, _, pr, _ in placed):
                 return x, y
         return None
 

@@ -41,14 +41,25 @@ class Seen:
 
 
 def seen(frame: Frame, k: int) -> Seen:
-    pts = world_points(frame, frame.mask(k))
+    pts = world_points(frame, frame.pixels(k))
     lo, hi = np.percentile(pts[:, :2], LOW_PCT, axis=0), np.percentile(pts[:, :2], TOP_PCT, axis=0)
     z_lo, z_hi = np.percentile(pts[:, 2], [LOW_PCT, TOP_PCT])
     return Seen(frame.names[k - 1], pts, lo, hi, float(z_lo), float(z_hi))
 
 
+def _within(point_lo, point_hi, lo, hi) -> bool:
+    return bool(np.all(point_lo >= lo - FOOTPRINT_MARGIN) and np.all(point_hi <= hi + FOOTPRINT_MARGIN))
+
+
 def _support_points(obj: Seen, other: Seen) -> int:
-    """How many of ``other``'s points lie just below ``obj``'s bottom, near its footprint."""
+    """How many of ``other``'s points lie just below ``obj``'s bottom, near its footprint;
+    none unless ``obj``'s centre is over what is seen of ``other`` (else it would tip), or
+    ``other`` is seen only within ``obj``'s footprint (mostly hidden beneath it). An object
+    standing in front of ``obj`` hides its lower part but passes neither test."""
+    centre = np.array(obj.center[:2])
+    if not (_within(centre, centre, other.lo, other.hi) or
+            _within(other.lo, other.hi, obj.lo, obj.hi)):
+        return 0
     p = other.points
     near = np.all((p[:, :2] >= obj.lo - FOOTPRINT_MARGIN) & (p[:, :2] <= obj.hi + FOOTPRINT_MARGIN),
                   axis=1)

@@ -23,6 +23,7 @@ SHIPPED_WEIGHTS = Path(__file__).with_name("weights.pt")
 FORMAT = "lesample-detector"
 VERSION = 1
 FEATURE_SCALE = 10.0  # metres -> the order of one
+SMALL_BATCH = 32  # crops: up to this many run on one thread
 
 
 def _block(cin: int, cout: int) -> nn.Sequential:
@@ -60,9 +61,17 @@ class Classifier:
 
     @torch.no_grad()
     def probabilities(self, patches: np.ndarray, features: np.ndarray) -> np.ndarray:
+        """Confidence vectors of a batch of crops. A scene's few crops run fastest on one
+        thread (no hand-over between threads); a large batch uses the process's threads."""
         if len(patches) == 0:
             return np.zeros((0, len(self.classes)))
-        logits = self.net(*to_tensors(patches, features))
+        threads = torch.get_num_threads()
+        if len(patches) <= SMALL_BATCH:
+            torch.set_num_threads(1)
+        try:
+            logits = self.net(*to_tensors(patches, features))
+        finally:
+            torch.set_num_threads(threads)
         return torch.softmax(logits / self.temperature, dim=1).double().numpy()
 
     def save_checked(self, path: str | Path) -> None:
