@@ -148,7 +148,8 @@ class _progress:
     def advance(self, record: dict) -> None:
         self.count += 1
         if self.bar is not None:
-            self.bar.update(self.task, advance=1, description=_describe(record))
+            self.bar.update(self.task, advance=1, description=f"{record['method']} "
+                            f"{record['scene']} H={record['entropy']:g} {record['noise']}")
             return
         elapsed = time.perf_counter() - self.start
         eta = elapsed / self.count * (self.total - self.count)
