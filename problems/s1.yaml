@@ -5,11 +5,11 @@ version: 1
 name: s1
 box: {slots: 4}
 items:
-  - {id: o1, class: master_chef_can, support: table, xy: [0.01, -0.41]}
+  - {id: o1, class: master_chef_can, support: table, xy: [0.06, -0.41]}
   - {id: o2, class: pudding_box, support: o1}
-  - {id: o3, class: cracker_box, support: table, xy: [0.0, 0.43], yaw: 1.5708}
+  - {id: o3, class: cracker_box, support: table, xy: [0.03, 0.43], yaw: 1.5708}
   - {id: o4, class: gelatin_box, support: o3}
-  - {id: o5, class: sugar_box, support: table, xy: [-0.12, -0.53], yaw: 1.5708}
-  - {id: o6, class: tuna_fish_can, support: table, xy: [-0.12, -0.42]}
-  - {id: o7, class: mustard_bottle, support: o6, yaw: 1.5708}
-  - {id: o8, class: potted_meat_can, support: table, xy: [-0.15, 0.47]}
+  - {id: o5, class: sugar_box, support: table, xy: [-0.09, -0.55]}
+  - {id: o6, class: tuna_fish_can, support: table, xy: [-0.09, -0.42]}
+  - {id: o7, class: mustard_bottle, support: o6}
+  - {id: o8, class: potted_meat_can, support: table, xy: [-0.12, 0.47]}

@@ -23,18 +23,23 @@ from sim import digit, layout
 from sim.motion import (CollisionChecker, Held, birrt, interpolate, time_parameterize)
 from sim.stage import DT, Stage
 
-APPROACH_CONE = math.radians(35)  # widest forearm tilt from vertical we accept
+APPROACH_CONE = math.radians(42)  # widest forearm tilt from vertical we accept
 SWIVELS = 24  # swivel angles tried per contact point
 LIFT = 0.10  # m: pre-grasp and pre-place poses stand this high above the contact
 HOVER = 0.004  # m: a placed item is released this far above its surface
+SEAL_GAP = 0.008  # m: the cup stops this far above a top face and the suction pulls the item up
+# (a tilted cup pressed onto the face would shove the item)
 PLACE_SAMPLES = 40  # placement poses sampled per place
-PATH_TRIES = 3  # (contact, configuration) candidates given to BiRRT per action
+PATH_TRIES = 5  # (contact, configuration) candidates given to BiRRT per action
 ATTACH_TIME = 0.3  # s: the suction seals (ours)
 RELEASE_TIME = 0.4  # s: vent and let the item settle (ours)
 YAW_STAGE_SPEED = 3.0  # rad/s of the cup's yaw stage (ours: Digit has no wrist)
-GRIP_FORCE = 300.0  # N: the suction constraint's strength
+GRIP_FORCE = 1000.0  # N: the suction constraint's strength
+# Fraction of the joint speed limits the arms move at: at the full limits (FACTS.md) the
+# hand would pass 3 m/s and fling what it holds.
+SPEED_SCALE = 0.5
 MAX_JUMP = 0.35  # rad: the most one joint may turn between points 2 cm apart on a vertical move
-MARGIN = 0.01  # m: clearance kept from tote walls and neighbours when sampling places
+MARGIN = 0.015  # m: clearance kept from tote walls and neighbours when sampling places
 
 
 @dataclass
@@ -85,7 +90,7 @@ class Hands:
 
     def follow(self, arm: digit.Arm, waypoints) -> None:
         """Drive ``arm`` along ``waypoints`` at the joint speed limits, stepping physics."""
-        traj = time_parameterize(waypoints)
+        traj = time_parameterize(waypoints, SPEED_SCALE)
         t = 0.0
         while t < traj.duration:
             t = min(t + DT, traj.duration)
@@ -168,7 +173,7 @@ class Hands:
         start = (self.robot_time, self.compute_time)
         position, _ = self.stage.pose(obj)
         lo, hi = self.stage.aabb(obj)
-        contact = np.array([position[0], position[1], hi[2]])
+        contact = np.array([position[0], position[1], hi[2] + SEAL_GAP])
         body = self.stage.bodies[obj]
         touching = {c[2] for c in p.getContactPoints(bodyA=body, physicsClientId=self.client)}
         reasons = []

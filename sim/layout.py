@@ -15,17 +15,17 @@ PELVIS_HEIGHT = 1.00
 
 # The table: a counter in front of the robot. Digit's arms are short (0.376 + 0.354 m,
 # FACTS.md) and reach a shell about 0.45 to 0.77 m from the shoulder (1.40 m high), so the
-# counter stands close and low (0.80 m): its near edge 0.15 m in front of the pelvis, the
+# counter stands close and low (0.80 m): its near edge 0.12 m in front of the pelvis, the
 # tote's slots and the table items within about 0.5 m of a shoulder (sim/digit.py).
 TABLE_TOP_Z = 0.80
-TABLE_CENTER = (0.40, 0.0)  # world x, y of the table top's centre
+TABLE_CENTER = (0.37, 0.0)  # world x, y of the table top's centre
 TABLE_SIZE = (0.50, 1.40)  # extent along x and y
 TABLE_THICKNESS = 0.04
 
 # The tote: a common Digit demo tote's footprint, 0.597 x 0.394 m (FACTS.md), long side along
 # y, but half its 0.305 m height: Digit's wristless forearm leans in over the wall when it
 # reaches the items beside the tote, and a 0.305 m wall is in its way.
-BOX_CENTER = (-0.03, 0.0)  # table frame: world (0.37, 0), near wall 0.17 m from the pelvis
+BOX_CENTER = (-0.04, 0.0)  # table frame: world (0.33, 0), near wall 0.13 m from the pelvis
 BOX_OUTER = (0.394, 0.597, 0.15)  # x, y, z
 BOX_WALL = 0.008
 
@@ -75,6 +75,6 @@ def slot_at(x: float, y: float, n_slots: int) -> int | None:
 # The head camera: near the top of Digit's torso (about 1.52 m, FACTS.md), looking down at
 # the table in front.
 HEAD_CAMERA_EYE = (0.05, 0.0, 1.60)
-HEAD_CAMERA_TARGET = (0.40, 0.0, TABLE_TOP_Z)
+HEAD_CAMERA_TARGET = (0.37, 0.0, TABLE_TOP_Z)
 HEAD_CAMERA_FOV = 75.0  # vertical field of view, degrees
 IMAGE_SIZE = (640, 480)  # width, height
