@@ -23,7 +23,7 @@ from sim import digit, layout
 from sim.motion import (CollisionChecker, Held, birrt, interpolate, time_parameterize)
 from sim.stage import DT, Stage
 
-APPROACH_CONE = math.radians(42)  # widest forearm tilt from vertical we accept
+APPROACH_CONE = math.radians(50)  # widest forearm tilt from vertical we accept
 SWIVELS = 24  # swivel angles tried per contact point
 LIFT = 0.10  # m: pre-grasp and pre-place poses stand this high above the contact
 HOVER = 0.004  # m: a placed item is released this far above its surface
@@ -207,9 +207,9 @@ class Hands:
         return Outcome(failure is None, failure, self.robot_time - start[0],
                        self.compute_time - start[1])
 
-    def place(self, spots) -> Outcome:
-        """Lower the held item onto the first feasible of ``spots`` (x, y, bottom z, yaw),
-        release it, retreat and go home."""
+    def place(self, spots, surface: int) -> Outcome:
+        """Lower the held item onto the first feasible of ``spots`` (x, y, bottom z, yaw) on
+        body ``surface``, release it, retreat and go home."""
         start = (self.robot_time, self.compute_time)
         grip = self.grip
         if grip is None:
@@ -225,7 +225,7 @@ class Hands:
                     yield up, q_at, yaw
                     break
 
-        found = self._timed(self.plan_to, arm, candidates())
+        found = self._timed(self.plan_to, arm, candidates(), {surface})
         if isinstance(found, str):
             held.orientation = original
             self.restore(arm)

@@ -25,7 +25,7 @@ TABLE_THICKNESS = 0.04
 # The tote: a common Digit demo tote's footprint, 0.597 x 0.394 m (FACTS.md), long side along
 # y, but half its 0.305 m height: Digit's wristless forearm leans in over the wall when it
 # reaches the items beside the tote, and a 0.305 m wall is in its way.
-BOX_CENTER = (-0.04, 0.0)  # table frame: world (0.33, 0), near wall 0.13 m from the pelvis
+BOX_CENTER = (-0.02, 0.0)  # table frame: world (0.35, 0), near wall 0.15 m from the pelvis
 BOX_OUTER = (0.394, 0.597, 0.15)  # x, y, z
 BOX_WALL = 0.008
 

@@ -24,8 +24,9 @@ from sim.digit import CUP_LINK, LIMITS, SPEEDS, Arm, cup_pose, set_joints
 ou.setLogLevel(ou.LogLevel.LOG_NONE)
 
 PENETRATION = 1e-3  # m: contacts deeper than this are collisions
+CLEARANCE = 0.012  # m: the held item keeps this far from everything (it sags on the suction)
 PLAN_TIME = 1.0  # s of RRTConnect search per query before giving up
-CHECK_STEP = 0.04  # rad: the longest joint step between checked states on an edge
+CHECK_STEP = 0.02  # rad: the longest joint step between checked states (1.5 cm at the hand)
 GRIP_LINKS = (3, CUP_LINK)  # forearm and cup: the held item touches them by design
 
 _seeded = False
@@ -78,8 +79,18 @@ class CollisionChecker:
                 return False
         if held is None:
             return True
-        for c in p.getContactPoints(bodyA=held, physicsClientId=self.client):
-            if c[8] < -PENETRATION and c[2] not in self.ignore and c[2] != self.arm.body:
+        return self._held_clear(held)
+
+    def _held_clear(self, held: int) -> bool:
+        lo, hi = p.getAABB(held, physicsClientId=self.client)
+        near = p.getOverlappingObjects(np.subtract(lo, CLEARANCE), np.add(hi, CLEARANCE),
+                                       physicsClientId=self.client) or []
+        for body, link in near:
+            if body == held or body in self.ignore or (body == self.arm.body
+                                                       and link in GRIP_LINKS):
+                continue
+            if p.getClosestPoints(held, body, CLEARANCE, linkIndexB=link,
+                                  physicsClientId=self.client):
                 return False
         return True
 

@@ -100,7 +100,10 @@ class PybulletWorld:
         if why is not None:
             return Observation(str(action), False, failure=why, graph=self.graph)
         obj = action.obj
-        outcome = self.hands.pick(obj) if action.is_pick else self.hands.place(self._spots(action))
+        if action.is_pick:
+            outcome = self.hands.pick(obj)
+        else:
+            outcome = self.hands.place(self._spots(action), self._surface(action))
         self.graph = derive_graph(self.stage, self.held)
         failure = outcome.failure
         expected = self._expected(action)
@@ -119,6 +122,11 @@ class PybulletWorld:
         return {"put-down": (TABLE, None),
                 "pack-heavy": (BOX, slot_number(action.args[-1]) if action.name == "pack-heavy"
                                else None)}.get(action.name, (action.args[-1], None))
+
+    def _surface(self, action: Action) -> int:
+        """The body a placed item comes to rest on."""
+        return {"put-down": self.stage.table, "pack-heavy": self.stage.tote[0]}.get(
+            action.name) or self.bodies[action.args[-1]]
 
     def _spots(self, action: Action):
         obj = action.obj

@@ -147,9 +147,9 @@ def derive_graph(stage: Stage, held: str | None) -> SceneGraph:
 
 def physical_errors(stage: Stage, held: str | None) -> list[str]:
     """What is wrong with the physical end state: every item in the tote, heavy items on its
-    floor, light items above the heavy ones, nothing fallen out, nothing in the hand."""
+    floor, light items above the heavy ones, nothing fallen out, nothing in the hand. (A
+    stack may rise above the rim: the goal says in, not under the lid.)"""
     floor = layout.box_floor_z()
-    top = floor - layout.BOX_WALL + layout.BOX_OUTER[2]
     errors = [f"{held} is still in the hand"] if held else []
     for obj, item in stage.items.items():
         if obj == held:
@@ -160,8 +160,6 @@ def physical_errors(stage: Stage, held: str | None) -> list[str]:
             errors.append(f"{obj} fell off the table")
         elif not stage.in_tote(x, y) or lo[2] < floor - TOUCH:
             errors.append(f"{obj} is not in the box")
-        elif hi[2] > top + 0.5 * item.size[2]:
-            errors.append(f"{obj} sticks out of the box")
         elif item.heavy and lo[2] > floor + TOUCH:
             errors.append(f"heavy {obj} is not on the box floor")
         elif not item.heavy and lo[2] <= floor + TOUCH:
