@@ -72,7 +72,7 @@ class Classifier:
             logits = self.net(*to_tensors(patches, features))
         finally:
             torch.set_num_threads(threads)
-        return torch.softmax(logits / self.temperature, dim=1).double().numpy()
+        return torch.softmax(logits.double() / self.temperature, dim=1).numpy()
 
     def save_checked(self, path: str | Path) -> None:
         """``save``, with a FileError naming the file when it cannot be written."""
