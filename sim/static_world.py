@@ -4,7 +4,9 @@ No physics is stepped: each item is put where the scene graph says (on the table
 ``xy``, centred on its support, or in its box slot), so the head camera sees the arrangement
 exactly. Actions are carried out by the symbolic simulator and the bodies re-placed after each
 one; an item in the hand is parked out of view. It gives the camera-based detector a world to
-look at when the physical simulator is not needed.
+look at when the physical simulator is not needed. A pick is carried out from wherever the
+object truly stands (``StaticWorld._grasp``), so an object resting on one the camera cannot
+see can still be picked, and the hidden one is then uncovered.
 """
 
 from __future__ import annotations
@@ -111,9 +113,22 @@ class StaticWorld:
                                               physicsClientId=self.client)
 
     def execute(self, action: Action) -> Observation:
-        obs = self.symbolic.execute(action)
+        obs = self.symbolic.execute(self._grasp(action))
         self._pose()
         return obs
+
+    def _grasp(self, action: Action) -> Action:
+        """The hand grasps a clear object from above wherever it stands: a pick that names
+        the table for an object resting on an item hidden from the camera (which no belief
+        can name) is carried out as the unstack it physically is."""
+        if action.name not in ("pick", "unstack"):
+            return action
+        below = self.symbolic.graph.support.get(action.obj)
+        if below == "table":
+            return Action("pick", (action.obj,))
+        if below not in (None, "box", "hand"):
+            return Action("unstack", (action.obj, below))
+        return action
 
     def scene(self) -> Scene:
         return self.symbolic.scene()

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import io
 import os
+import zipfile
 import zlib
 from pathlib import Path
 
@@ -27,6 +28,8 @@ from lesample_cli.errors import FileError, FormatError
 
 FORMAT = "lesample-frame"
 VERSION = 1
+# what numpy raises for a damaged archive
+READ_ERRORS = (OSError, ValueError, EOFError, KeyError, zlib.error, zipfile.BadZipFile)
 
 
 def sidecar_path(image: str | os.PathLike) -> Path:
@@ -98,12 +101,12 @@ def load_frame(path: str | os.PathLike) -> tuple[Frame, int]:
         raise FileError(f"no sidecar for {path} (expected the depth and masks here)", source=side)
     try:
         data = np.load(side, allow_pickle=False)
-    except (OSError, ValueError, zlib.error, EOFError) as err:
+    except READ_ERRORS as err:
         raise FormatError(f"not a numpy .npz sidecar ({type(err).__name__})", source=side) from None
     with data:
         try:
             return _parse(data, rgb, side, str(path))
-        except (OSError, ValueError, zlib.error, EOFError) as err:
+        except READ_ERRORS as err:
             raise FormatError(f"corrupt sidecar ({type(err).__name__})", source=side) from None
 
 

@@ -1,0 +1,172 @@
+"""The trained detector: shipped weights, crops of every class, geometry, training smoke run."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as p
+import pytest
+import torch
+
+from lesample_cli.detector import camera, geometry
+from lesample_cli.detector.crops import crop_instance
+from lesample_cli.detector.model import ImageDetector
+from lesample_cli.detector.net import SHIPPED_WEIGHTS, load_classifier
+from lesample_cli.detector.train import TrainConfig, train
+from lesample_cli.scene import load_scene
+from sim import layout
+from sim.bodies import create_item
+from sim.static_world import StaticWorld, build_fixtures
+from tests.perception_helpers import CLEAR_SCENE, HIDDEN_SCENE, write_scene
+
+# (table-frame x, y, yaw): two fixed places per class, left and right of the tote.
+POSES = [(0.0, 0.5, 0.3), (0.08, -0.55, -1.1)]
+
+
+@pytest.fixture(scope="module")
+def classifier(catalogue):
+    return load_classifier(None, catalogue.names)
+
+
+@pytest.fixture(scope="module")
+def class_crops(catalogue):
+    """One crop per (class, pose): each item alone on the table, seen by the head camera."""
+    client = p.connect(p.DIRECT)
+    build_fixtures(client)
+    out = []
+    try:
+        for label, name in enumerate(catalogue.names):
+            item = catalogue[name]
+            for x, y, yaw in POSES:
+                wx, wy, wz = layout.table_to_world((x, y))
+                body = create_item(client, item, (wx, wy, wz + item.size[2] / 2),
+                                   p.getQuaternionFromEuler((0, 0, yaw)))
+                frame = camera.render(client, {"a": body}, camera.head_camera())
+                out.append((label, crop_instance(frame, 1)))
+                p.removeBody(body, physicsClientId=client)
+    finally:
+        p.disconnect(client)
+    return out
+
+
+def test_shipped_weights_load_with_the_catalogue_classes(catalogue, classifier):
+    assert SHIPPED_WEIGHTS.is_file() and SHIPPED_WEIGHTS.stat().st_size < 4_000_000
+    assert classifier.classes == catalogue.names
+    assert 0.2 < classifier.temperature < 5.0
+
+
+def test_every_class_is_recognised_from_its_crop(catalogue, classifier, class_crops):
+    patches = np.stack([c.patch for _, c in class_crops])
+    feats = np.stack([c.features for _, c in class_crops])
+    probs = classifier.probabilities(patches, feats)
+    np.testing.assert_allclose(probs.sum(axis=1), 1.0, atol=1e-9)
+    predicted = [catalogue.names[k] for k in probs.argmax(axis=1)]
+    truth = [catalogue.names[label] for label, _ in class_crops]
+    assert predicted == truth
+
+
+def test_crop_features_are_metric(catalogue, class_crops):
+    """The seen width of the big cracker box exceeds the small gelatin box's, in metres."""
+    size = {catalogue.names[label]: c.features[2] for label, c in class_crops}
+    assert size["cracker_box"] > 1.5 * size["gelatin_box"]
+    assert 0.03 < size["gelatin_box"] < 0.15
+
+
+def test_depth_back_projects_to_the_table_top():
+    client = p.connect(p.DIRECT)
+    try:
+        table = build_fixtures(client)[0]
+        frame = camera.render(client, {"table": table}, camera.head_camera())
+    finally:
+        p.disconnect(client)
+    pts = camera.world_points(frame, frame.mask(1))
+    assert len(pts) > 10_000
+    assert np.median(np.abs(pts[:, 2] - layout.TABLE_TOP_Z)) < 0.002
+    half = np.array(layout.TABLE_SIZE) / 2 + 0.005
+    assert np.all(np.abs(pts[:, :2] - layout.TABLE_CENTER) <= half)
+
+
+def test_detector_reports_visible_items_with_their_supports(tmp_path, catalogue):
+    scene = load_scene(str(write_scene(tmp_path, CLEAR_SCENE, "clear")), catalogue)
+    world = StaticWorld(scene, catalogue)
+    try:
+        detections = {d.id: d for d in ImageDetector(catalogue).detect(world)}
+    finally:
+        world.close()
+    assert sorted(detections) == [i.id for i in scene.items]
+    for item in scene.items:
+        d = detections[item.id]
+        assert (d.support, d.slot) == (item.on, item.slot), item.id
+        assert catalogue.names[int(np.argmax(d.confidences))] == item.cls, item.id
+    truth = layout.table_to_world(scene.item("o4").xy)
+    assert math.dist(detections["o4"].pose[:2], truth[:2]) < 0.04
+
+
+def test_a_hidden_item_is_not_reported(tmp_path, catalogue):
+    scene = load_scene(str(write_scene(tmp_path, HIDDEN_SCENE, "hidden")), catalogue)
+    world = StaticWorld(scene, catalogue)
+    try:
+        detections = {d.id: d for d in ImageDetector(catalogue).detect(world)}
+    finally:
+        world.close()
+    assert sorted(detections) == ["o2", "o3"]
+    assert detections["o2"].support == "table"  # what cannot be seen cannot be a support
+
+
+def _state(classifier) -> list[torch.Tensor]:
+    return [t.clone() for t in classifier.net.state_dict().values()]
+
+
+def test_training_is_reproducible_from_its_seed():
+    cfg = TrainConfig(seed=5, train_scenes=8, val_scenes=4, epochs=1, batch=16, workers=1)
+    first, second = train(cfg, log=lambda _: None), train(cfg, log=lambda _: None)
+    assert all(torch.equal(a, b) for a, b in zip(_state(first), _state(second)))
+    other = train(TrainConfig(seed=6, train_scenes=8, val_scenes=4, epochs=1, batch=16,
+                              workers=1), log=lambda _: None)
+    assert not all(torch.equal(a, b) for a, b in zip(_state(first), _state(other)))
+
+
+# --- supports from geometry, on synthetic point clouds -------------------------------------
+
+def _cuboid(name: str, x: float, y: float, size, bottom: float, seen_from: float = 0.0):
+    """Points on the top face and the near (-x) side of a box standing at (x, y)."""
+    sx, sy, sz = size
+    grid = np.linspace(-0.5, 0.5, 12)
+    top = [(x + a * sx, y + b * sy, bottom + sz) for a in grid for b in grid]
+    side = [(x - sx / 2, y + b * sy, bottom + max(seen_from, 0.0) + c * (sz - seen_from))
+            for b in grid for c in np.linspace(0, 1, 6)]
+    pts = np.array(top + side)
+    lo, hi = np.percentile(pts[:, :2], 2, axis=0), np.percentile(pts[:, :2], 98, axis=0)
+    z = np.percentile(pts[:, 2], [2, 98])
+    return geometry.Seen(name, pts, lo, hi, float(z[0]), float(z[1]))
+
+
+TABLE = layout.TABLE_TOP_Z
+
+
+def test_geometry_finds_a_stack_and_the_table():
+    base = _cuboid("a", 0.4, 0.5, (0.2, 0.16, 0.06), TABLE)
+    load = _cuboid("b", 0.4, 0.5, (0.08, 0.07, 0.03), TABLE + 0.06)
+    assert geometry.supports([base, load], 4) == {"a": ("table", None), "b": ("a", None)}
+
+
+def test_an_object_in_front_is_not_a_support():
+    """The low box in front hides the big box's lower side; it does not carry it."""
+    big = _cuboid("big", 0.45, 0.5, (0.16, 0.2, 0.06), TABLE, seen_from=0.045)
+    front = _cuboid("front", 0.32, 0.5, (0.08, 0.1, 0.05), TABLE)
+    assert geometry.supports([big, front], 4)["big"] == ("table", None)
+
+
+def test_one_object_per_support_and_per_slot():
+    base = _cuboid("a", 0.4, 0.5, (0.2, 0.16, 0.06), TABLE)
+    one = _cuboid("b", 0.37, 0.5, (0.06, 0.06, 0.03), TABLE + 0.06)
+    two = _cuboid("c", 0.43, 0.5, (0.06, 0.06, 0.04), TABLE + 0.06)
+    result = geometry.supports([base, one, two], 4)
+    assert sorted(result[k][0] for k in ("b", "c")) == ["a", "table"]
+    x, y = layout.slot_centers(4)[0]
+    boxed = [_cuboid(n, x + dx, y, (0.05, 0.05, 0.04), layout.box_floor_z()) for n, dx in
+             (("d", -0.01), ("e", 0.01))]
+    slots = geometry.supports(boxed, 4)
+    assert {s for s, _ in slots.values()} == {"box"}
+    assert 1 in {k for _, k in slots.values()} and len({k for _, k in slots.values()}) == 2
