@@ -10,7 +10,7 @@ import multiprocessing
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any, Iterator
 
-from lesample_cli.errors import LesampleError
+from lesample_cli.errors import MissingDependency
 from lesample_cli.experiment import EpisodeSpec, Protocol, run_spec
 
 Record = dict[str, Any]
@@ -46,7 +46,7 @@ def run_ray(protocol: Protocol, specs: list[EpisodeSpec], address: str,
     try:
         import ray
     except ImportError:
-        raise LesampleError("--ray needs the 'ray' extra: pip install 'lesample[ray]'") from None
+        raise MissingDependency("--ray needs the 'ray' extra: pip install 'lesample[ray]'") from None
     started = not ray.is_initialized()
     if started:
         kwargs = {"num_cpus": workers} if address == "local" and workers else {}

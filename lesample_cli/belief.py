@@ -92,6 +92,11 @@ class Belief:
         return replace(self, objects=self.objects + (new,), graph=graph)
 
 
+def class_probs(belief: Belief) -> dict[str, dict[str, float]]:
+    """Each object's distribution as class -> probability."""
+    return {o.id: dict(zip(belief.classes, o.probs)) for o in belief.objects}
+
+
 def belief_dict(belief: Belief) -> dict[str, Any]:
     objects = []
     for obj in belief.objects:

@@ -27,6 +27,7 @@ PDDL_ERROR = 32  # the planner rejected the PDDL
 
 PLANNER_NOT_FOUND = 40
 PLANNER_ERROR = 41  # the planner crashed or said something we do not understand
+MISSING_DEPENDENCY = 42  # an optional package a command needs is not installed
 
 INTERRUPTED = 130  # Ctrl-C, as a shell reports SIGINT
 
@@ -46,6 +47,7 @@ EXIT_CODES: dict[int, str] = {
     PDDL_ERROR: "the planner rejected the PDDL input",
     PLANNER_NOT_FOUND: "Fast Downward was not found",
     PLANNER_ERROR: "the planner failed in an unexpected way",
+    MISSING_DEPENDENCY: "an optional package the command needs is not installed",
     INTERRUPTED: "interrupted (Ctrl-C)",
 }
 
@@ -94,3 +96,7 @@ class PlannerNotFound(LesampleError):
 
 class PlannerError(LesampleError):
     exit_code = PLANNER_ERROR
+
+
+class MissingDependency(LesampleError):
+    exit_code = MISSING_DEPENDENCY

@@ -34,8 +34,9 @@ class SymbolicWorld:
 
     def execute(self, action: Action) -> Observation:
         why = violation(self.graph, action, self.heavy)
-        if why is not None:
-            return Observation(str(action), False, failure=why, graph=self.graph)
+        if why is not None:  # the robot tried: a failed attempt costs the time of an action
+            return Observation(str(action), False, failure=why, robot_time=self.action_time,
+                               graph=self.graph)
         self.graph = apply(self.graph, action)
         seen = self.classes[action.obj] if action.is_pick else None
         return Observation(str(action), True, picked_class=seen, robot_time=self.action_time,

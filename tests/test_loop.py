@@ -45,3 +45,26 @@ def test_the_timeout_stops_an_episode():
     r = record["result"]
     assert r["timed_out"] and not r["success"] and r["stop_reason"] == "timeout"
     assert r["actions"] < 16
+
+
+def test_ffreplan_determinises_to_a_solvable_hypothesis(catalogue):
+    """Every object's most probable class is heavy (8 heavy items, 4 slots): FF-Replan must
+    still plan, for the most probable hypothesis that fits the box."""
+    import numpy as np
+
+    from lesample_cli.belief import Belief, ObjectBelief
+    from lesample_cli.methods import MethodContext, method
+    from lesample_cli.planning import TaskPlanner
+
+    scene = load_scene("s1")
+    heavy = catalogue.heavy_classes
+    rows = [tuple(0.4 if c == "sugar_box" else (0.6 - 0.001 * k) / 7 if c not in heavy else 0.0
+                  for c in catalogue.names) for k in range(8)]
+    rows = [tuple(p / sum(r) for p in r) for r in rows]
+    belief = Belief(catalogue.names, tuple(ObjectBelief(i.id, r) for i, r in
+                                           zip(scene.items, rows)), scene.graph)
+    planner = TaskPlanner(catalogue=catalogue)
+    decision = method("ffreplan")(MethodContext(planner, catalogue, np.random.default_rng(0))
+                                  ).decide(belief)
+    assert sum(c in heavy for c in decision.hypothesis.values()) == 4
+    assert decision.actions and planner.calls == 1

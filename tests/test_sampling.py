@@ -44,3 +44,22 @@ def test_ranked_enumerates_joint_hypotheses_by_decreasing_probability():
     assert len(hypotheses) == 6  # 3 x 2 classes with non-zero weight
     assert all(p >= q - 1e-12 for p, q in zip(probs, probs[1:]))
     assert math.isclose(sum(probs), 1.0)
+
+
+def test_most_probable_feasible_respects_the_box_slots():
+    from itertools import product
+
+    from lesample_cli.grocery import hypothesis_feasible, most_probable_feasible
+
+    classes = ("h1", "h2", "l1")
+    heavy = {"h1", "h2"}
+    rows = [(0.5, 0.3, 0.2), (0.6, 0.1, 0.3), (0.2, 0.45, 0.35), (0.1, 0.3, 0.6)]
+    b = Belief(classes, tuple(ObjectBelief(f"o{k}", r) for k, r in enumerate(rows)),
+               SceneGraph({f"o{k}": "table" for k in range(4)}, {}, 2))
+    probs = {o.id: dict(zip(classes, o.probs)) for o in b.objects}
+    best = most_probable_feasible(b.graph, probs, heavy)
+    feasible = [dict(zip(b.ids(), combo)) for combo in product(classes, repeat=4)
+                if hypothesis_feasible(b.graph, dict(zip(b.ids(), combo)), heavy)]
+    brute = max(feasible, key=lambda h: probability(b, h))
+    assert best == brute
+    assert sum(c in heavy for c in best.values()) <= 2

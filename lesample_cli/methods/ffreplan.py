@@ -3,8 +3,10 @@ to its most probable class, plan with Fast Downward, replan when Validate fails.
 
 from __future__ import annotations
 
-from lesample_cli.belief import Belief
-from lesample_cli.grocery import Action
+import itertools
+
+from lesample_cli.belief import Belief, class_probs
+from lesample_cli.grocery import Action, most_probable_feasible
 from lesample_cli.methods.base import Decision, MethodContext, plan_first_solvable
 from lesample_cli.sampling import ranked
 from lesample_cli.world import Observation
@@ -17,9 +19,13 @@ class FFReplan:
         self.ctx = ctx
 
     def decide(self, belief: Belief) -> Decision:
-        """The most probable joint hypothesis; if its goal is unreachable, the next most
-        probable one (the paper's argmax alone can be unsolvable)."""
-        return plan_first_solvable(self.ctx, belief, ranked(belief), limit=1000)
+        """The most probable joint hypothesis whose goal is reachable: the argmax when it is
+        (the paper's argmax alone can put more heavy items than slots), then, should the
+        planner still prove it unsolvable, the next most probable ones."""
+        first = most_probable_feasible(belief.graph, class_probs(belief),
+                                       self.ctx.catalogue.heavy_classes)
+        candidates = itertools.chain([first] if first else [], ranked(belief))
+        return plan_first_solvable(self.ctx, belief, candidates, limit=1000)
 
     def update(self, belief: Belief, action: Action, observation: Observation) -> None:
         """Nothing: the re-determinised belief already holds the observation."""

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import itertools
 
-from lesample_cli.belief import Belief
-from lesample_cli.grocery import Action
+from lesample_cli.belief import Belief, class_probs
+from lesample_cli.grocery import Action, most_probable_feasible
 from lesample_cli.methods.base import Decision, MethodContext, plan_first_solvable
 from lesample_cli.sampling import ranked, sample
 from lesample_cli.world import Observation
@@ -27,7 +27,9 @@ class LESample:
         conditioned on the task being solvable (the paper does not say what it does then).
         """
         draws = (sample(belief, self.ctx.rng) for _ in range(MAX_DRAWS))
-        fallback = ranked(belief)
+        best = most_probable_feasible(belief.graph, class_probs(belief),
+                                      self.ctx.catalogue.heavy_classes)
+        fallback = itertools.chain([best] if best else [], ranked(belief))
         return plan_first_solvable(self.ctx, belief, itertools.chain(draws, fallback),
                                    limit=MAX_DRAWS + 1000)
 
