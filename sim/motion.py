@@ -130,8 +130,8 @@ def _state(space, q):
 
 
 def birrt(checker: CollisionChecker, start, goal, time_limit: float = PLAN_TIME):
-    """A collision-free joint path from ``start`` to ``goal`` (RRTConnect, then shortcut
-    simplification), or None. The arm is left at ``start``."""
+    """A collision-free joint path from ``start`` to ``goal`` (RRTConnect, then greedy
+    shortcutting), or None. The arm is left at ``start``."""
     space = _space()
     setup = og.SimpleSetup(space)
     setup.setStateValidityChecker(lambda s: checker.valid([s[0], s[1], s[2], s[3]]))
@@ -142,12 +142,24 @@ def birrt(checker: CollisionChecker, start, goal, time_limit: float = PLAN_TIME)
     solved = setup.solve(time_limit)
     path = None
     if solved and setup.haveExactSolutionPath():
-        setup.simplifySolution(0.05)
         sol = setup.getSolutionPath()
-        path = [np.array([sol.getState(i)[j] for j in range(4)])
-                for i in range(sol.getStateCount())]
+        path = shortcut(checker, [np.array([sol.getState(i)[j] for j in range(4)])
+                                  for i in range(sol.getStateCount())])
     checker.valid(start)
     return path
+
+
+def shortcut(checker: CollisionChecker, path: list[np.ndarray]) -> list[np.ndarray]:
+    """Greedy path simplification: from each kept waypoint, straight to the farthest later
+    one it sees. (OMPL's PathSimplifier does better but costs more than the search itself
+    on these short paths.)"""
+    out, i = [path[0]], 0
+    while i < len(path) - 1:
+        j = next(j for j in range(len(path) - 1, i, -1)
+                 if j == i + 1 or checker.edge_valid(path[i], path[j]))
+        out.append(path[j])
+        i = j
+    return out
 
 
 @dataclass
