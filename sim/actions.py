@@ -82,6 +82,14 @@ class Hands:
             p.changeConstraint(self.grip.constraint, jointChildPivot=[0, 0, -digit.CUP_LENGTH],
                                jointChildFrameOrientation=child, maxForce=GRIP_FORCE,
                                physicsClientId=self.client)
+            # The cup and gimbal are stiff: the item sits at its ideal pose under the cup at
+            # every step (the soft constraint alone lets it sag and trail the hand).
+            tip = digit.cup_pose(self.client, self.grip.arm)[0]
+            position, orientation = self.grip.held.pose_at(tip)
+            p.resetBasePositionAndOrientation(self.grip.held.body, position, orientation,
+                                              physicsClientId=self.client)
+            p.resetBaseVelocity(self.grip.held.body, [0, 0, 0], [0, 0, 0],
+                                physicsClientId=self.client)
 
     def _tick(self) -> None:
         self._hold()
@@ -138,6 +146,14 @@ class Hands:
         finally:
             self.compute_time += time.perf_counter() - tick
 
+    def _start_checker(self, arm: digit.Arm) -> CollisionChecker:
+        """The transit checker; where the arm already stands inside the held item's
+        clearance (a neighbour close by), it keeps only the no-contact rule."""
+        checker = self.checker(arm)
+        if not checker.valid(self.q[arm.side]):
+            checker.clearance = 0.0
+        return checker
+
     def restore(self, arm: digit.Arm) -> None:
         """Put the arms, and the held item, back where they are after checking others."""
         self.checker(arm).valid(self.q[arm.side])
@@ -156,7 +172,7 @@ class Hands:
                 near = self.checker(arm, touching)
                 if not all(near.edge_valid(a, b) for a, b in zip(up, up[1:])):
                     continue
-                path = birrt(self.checker(arm), self.q[arm.side], up[-1])
+                path = birrt(self._start_checker(arm), self.q[arm.side], up[-1])
                 tries += 1
                 if path is not None:
                     return path, up, extra

@@ -32,8 +32,8 @@ UPPER_ARM = 0.376  # pitch joint to elbow, m (FACTS.md)
 FOREARM = 0.354  # elbow to hand, m (FACTS.md)
 CUP_LENGTH = 0.04  # suction cup below the hand (ours)
 # FACTS.md gives the elbow's range, not where its zero is. We mount the forearm bent by this
-# much at zero (our choice; Digit's arms rest bent), so the bend spans -0.55 .. 2.15 rad.
-ELBOW_ZERO = 0.8
+# much at zero (our choice; Digit's arms rest bent), so the bend spans -0.35 .. 2.35 rad.
+ELBOW_ZERO = 1.0
 REACH = FOREARM + CUP_LENGTH  # elbow to the cup's contact point
 SHOULDER = (-0.001, 0.12, 0.40)  # from the pelvis (FACTS.md); y is +- per side
 TORSO_TOP = 1.52  # m above the floor (FACTS.md)

@@ -59,6 +59,7 @@ class CollisionChecker:
     arm: Arm
     held: Held | None = None
     ignore: set[int] = field(default_factory=set)  # bodies contact with which is allowed
+    clearance: float = CLEARANCE  # around the held item
     checks: int = 0
 
     def place_held(self) -> None:
@@ -83,14 +84,16 @@ class CollisionChecker:
 
     def _held_clear(self, held: int) -> bool:
         lo, hi = p.getAABB(held, physicsClientId=self.client)
-        near = p.getOverlappingObjects(np.subtract(lo, CLEARANCE), np.add(hi, CLEARANCE),
+        margin = max(self.clearance, 1e-4)
+        near = p.getOverlappingObjects(np.subtract(lo, margin), np.add(hi, margin),
                                        physicsClientId=self.client) or []
         for body, link in near:
             if body == held or body in self.ignore or (body == self.arm.body
                                                        and link in GRIP_LINKS):
                 continue
-            if p.getClosestPoints(held, body, CLEARANCE, linkIndexB=link,
-                                  physicsClientId=self.client):
+            points = p.getClosestPoints(held, body, margin, linkIndexB=link,
+                                        physicsClientId=self.client)
+            if any(c[8] < self.clearance - PENETRATION * (self.clearance == 0) for c in points):
                 return False
         return True
 

@@ -54,10 +54,11 @@ def slot_spots(stage: Stage, slot: int, item: ItemClass, yaw: float, rng):
 
 
 def top_spots(stage: Stage, below: str, item: ItemClass, yaw: float, rng):
-    """On the top face of ``below`` (its AABB), the held item's centre over its middle
-    half and its footprint inside the tote."""
+    """On the top face of ``below`` (its AABB), turned to overhang it least, the held item's
+    centre near its middle (within an eighth of its size) and its footprint inside the tote."""
     lo, hi = stage.aabb(below)
-    centre, half = (lo[:2] + hi[:2]) / 2, (hi[:2] - lo[:2]) / 4
+    centre, half = (lo[:2] + hi[:2]) / 2, (hi[:2] - lo[:2]) / 8
+    yaw = _yaws(item, yaw, tuple((hi[:2] - lo[:2]) / 2))[0]
     fx, fy = footprint(item, yaw)
     x0, x1, y0, y1 = stage.tote_inner()
     for x, y in _in_rect(rng, centre, half, PLACE_SAMPLES):
