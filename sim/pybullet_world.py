@@ -15,8 +15,11 @@ import time
 from dataclasses import replace
 from typing import Callable
 
-import numpy as np
-import pybullet as p
+from sim.quiet import import_pybullet
+
+p = import_pybullet()
+
+import numpy as np  # noqa: E402  (after the quiet pybullet import, which must come first)
 
 from lesample_cli.catalogue import Catalogue, default_catalogue
 from lesample_cli.grocery import Action, slot_number, violation

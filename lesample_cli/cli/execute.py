@@ -30,7 +30,7 @@ def _actions(plan_path: str, text: str) -> list[Action]:
 @click.argument("plan_path", metavar="PLAN")
 @click.option("--state", "state_path", required=True,
               help="The true world: a scene YAML (or s1 ... s5), or a --state-out file.")
-@click.option("--sim", type=click.Choice(list(SIMULATORS)), default="symbolic",
+@click.option("--sim", type=click.Choice(list(SIMULATORS)), default="pybullet",
               show_default=True, help="The simulator that executes the plan.")
 @click.option("--problem", "problem_path", default=None,
               help="Read the sampled hypothesis from this problem instead of the plan.")

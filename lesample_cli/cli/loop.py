@@ -22,7 +22,7 @@ from lesample_cli.world import SIMULATORS
               show_default=True)
 @noise_option
 @seed_option
-@click.option("--sim", type=click.Choice(list(SIMULATORS)), default="symbolic",
+@click.option("--sim", type=click.Choice(list(SIMULATORS)), default="pybullet",
               show_default=True)
 @click.option("--perception", type=click.Choice(list(DETECTORS)), default="synthetic",
               show_default=True)
