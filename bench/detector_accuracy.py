@@ -62,7 +62,8 @@ def draw_confusion(matrix: np.ndarray, names: tuple[str, ...], path: Path) -> No
             draw.rectangle(box, fill=(shade, shade, 255), outline="grey")
             draw.text((box[0] + 6, box[1] + cell // 2 - 5), str(matrix[i, j]),
                       fill="white" if share[i, j] > 0.5 else "black")
-    draw.text((left, top - 14), "predicted ->   (rows: true class)", fill="black")
+    draw.text((5, 5), "rows: true class", fill="black")
+    draw.text((5, 20), "columns: predicted", fill="black")
     img.save(path)
 
 
