@@ -67,8 +67,15 @@ def slot_number(name: str) -> int:
     return int(name[4:])
 
 
-def violation(graph: SceneGraph, action: Action, heavy: Mapping[str, bool]) -> str | None:
-    """Why ``action`` is not applicable in ``graph`` given each object's weight, or None."""
+def violation(graph: SceneGraph, action: Action, heavy: Mapping[str, bool],
+              strict: bool = False) -> str | None:
+    """Why ``action`` is not applicable in ``graph`` given each object's weight, or None.
+
+    A world grasps a clear object from wherever it rests: a robot told to pick ``x`` takes
+    ``x`` even when perception named its support wrongly (an object hidden under it, which
+    no plan can name). ``strict`` checks the PDDL preconditions to the letter, support
+    included, for replaying plans against the domain.
+    """
     x = action.obj
     if x not in graph.support:
         return f"no object {x!r}"
@@ -78,9 +85,9 @@ def violation(graph: SceneGraph, action: Action, heavy: Mapping[str, bool]) -> s
         if not graph.is_clear(x):
             return f"{graph.above(x)} rests on {x}"
         expected = {"pick": TABLE, "unstack": action.args[-1], "unpack": BOX}[action.name]
-        if graph.support[x] != expected:
+        if strict and graph.support[x] != expected:
             return f"{x} is not on {expected}"
-        if action.name == "unpack" and graph.slot.get(x) != slot_number(action.args[1]):
+        if strict and action.name == "unpack" and graph.slot.get(x) != slot_number(action.args[1]):
             return f"{x} is not in {action.args[1]}"
         return None
     if graph.support[x] != HAND:

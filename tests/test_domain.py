@@ -41,7 +41,7 @@ def test_unstacking_frees_the_support(tmp_path):
     plan = solve(tmp_path, with_goal(problem_pddl(graph, hyp, HEAVY), "(holding o1)"))
     assert [a.name for a in plan] == ["unstack", "put-down", "pick"]
     for action in plan:
-        assert violation(graph, action, {"o1": True, "o2": False}) is None
+        assert violation(graph, action, {"o1": True, "o2": False}, strict=True) is None
         graph = apply(graph, action)
     assert graph.held == "o1" and graph.support["o2"] == "table"
 
@@ -93,8 +93,17 @@ def test_every_plan_for_sampled_hypotheses_replays_to_the_goal(tmp_path, name, c
         plan = solve(tmp_path, problem_pddl(scene.graph, hyp, catalogue.heavy_classes))
         graph = scene.graph
         for action in plan:
-            assert violation(graph, action, heavy) is None, action
+            assert violation(graph, action, heavy, strict=True) is None, action
             graph = apply(graph, action)
         assert goal_reached(graph) and arrangement_errors(graph, heavy) == []
         solved += 1
     assert solved >= 1
+
+
+def test_the_world_grasps_an_object_whose_support_was_misperceived():
+    graph = SceneGraph({"o1": "table", "o2": "o1"}, {}, 2)  # o2 really rests on o1
+    believed_pick = Action("pick", ("o2",))  # a plan that thought o2 stood on the table
+    assert violation(graph, believed_pick, {"o1": True, "o2": False}, strict=True)
+    assert violation(graph, believed_pick, {"o1": True, "o2": False}) is None
+    after = apply(graph, believed_pick)
+    assert after.held == "o2" and after.is_clear("o1")
