@@ -17,6 +17,8 @@ from sim import layout
 from sim.actions import MARGIN, PLACE_SAMPLES
 from sim.stage import Stage, slot_centres
 
+REACH_X, REACH_Y = 0.48, 0.60  # m, world: how far out and to the side put-downs may go
+
 
 def footprint(item: ItemClass, yaw: float) -> tuple[float, float]:
     """Half extents along x and y of ``item`` turned by ``yaw``."""
@@ -67,16 +69,18 @@ def top_spots(stage: Stage, below: str, item: ItemClass, yaw: float, rng):
 
 
 def table_spots(stage: Stage, item: ItemClass, yaw: float, side: float, held: str, rng):
-    """Free table on the arm's side of the tote: clear of every other item and the tote."""
+    """Free table beside the tote on the arm's side, within REACH_X and REACH_Y of the robot
+    (the band sim/digit.py's arm reaches from above): clear of every other item and the tote."""
     fx, fy = footprint(item, yaw)
-    tx, ty = layout.TABLE_CENTER
-    hx, hy = layout.TABLE_SIZE[0] / 2 - fx - MARGIN, layout.TABLE_SIZE[1] / 2 - fy - MARGIN
-    boxes = [stage.aabb(o) for o in stage.bodies if o != held]
     x0, x1, y0, y1 = stage.tote_inner()
     wall = layout.BOX_WALL + MARGIN
+    near = layout.TABLE_CENTER[0] - layout.TABLE_SIZE[0] / 2
+    xs = (near + fx + MARGIN, REACH_X - fx)
+    ys = ((y1 if side > 0 else -y0) + wall + fy, REACH_Y - fy)
+    boxes = [stage.aabb(o) for o in stage.bodies if o != held]
     boxes.append((np.array([x0 - wall, y0 - wall]), np.array([x1 + wall, y1 + wall])))
     for _ in range(PLACE_SAMPLES * 5):
-        x, y = tx + rng.uniform(-hx, hx), ty + side * rng.uniform(0.0, hy)
+        x, y = rng.uniform(*xs), side * rng.uniform(*ys)
         if all(x + fx + MARGIN < lo[0] or x - fx - MARGIN > hi[0] or
                y + fy + MARGIN < lo[1] or y - fy - MARGIN > hi[1] for lo, hi in boxes):
             yield x, y, layout.TABLE_TOP_Z, yaw
