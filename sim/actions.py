@@ -5,8 +5,9 @@ samples poses on the destination's axis-aligned bounding box and takes the first
 Digit's arm has 4 joints and no wrist, so a contact point fixes the arm up to one swivel
 angle, and the forearm cannot always point straight down: we accept any approach within
 APPROACH_CONE of vertical, the most vertical first. Moves between poses are BiRRT paths
-(sim.motion); the last few centimetres to and from a contact are short joint-space moves,
-checked for collisions like every other state. Every sample is drawn from the episode's
+(sim.motion); the last LIFT to and from a contact is a vertical line, followed by inverse
+kinematics and checked for collisions (allowing the cup to touch the object it grasps; the
+lift of a freshly grasped item is not re-checked with the item in the cup). Every sample is drawn from the episode's
 seeded generator, and every failure comes back as a reason, never an exception.
 """
 
@@ -19,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from sim import digit, layout
-from sim.motion import (CollisionChecker, Held, birrt, interpolate, time_parameterize)
+from sim import digit
+from sim.motion import CollisionChecker, Held, birrt, time_parameterize
 from sim.stage import DT, Stage
 
 APPROACH_CONE = math.radians(50)  # widest forearm tilt from vertical we accept
@@ -191,7 +192,6 @@ class Hands:
         lo, hi = self.stage.aabb(obj)
         contact = np.array([position[0], position[1], hi[2] + SEAL_GAP])
         body = self.stage.bodies[obj]
-        touching = {c[2] for c in p.getContactPoints(bodyA=body, physicsClientId=self.client)}
         reasons = []
         for arm in self.arms_by_distance(contact):
             cands = ((up, at, None) for up, at in self.configurations(arm, contact))

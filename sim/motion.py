@@ -10,7 +10,6 @@ elbow cannot fold back past the upper arm), and the held item is a body of its o
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -191,18 +190,3 @@ def time_parameterize(waypoints, speed_scale: float = 1.0) -> Trajectory:
     for a, b in zip(waypoints, waypoints[1:]):
         times.append(times[-1] + float(np.max(np.abs(b - a) / (SPEEDS * speed_scale))))
     return Trajectory([np.asarray(w, float) for w in waypoints], times)
-
-
-@dataclass
-class MotionStats:
-    """Wall time spent planning, for Observation.compute_time."""
-    seconds: float = 0.0
-    queries: int = 0
-
-    def timed(self, fn, *args, **kwargs):
-        tick = time.perf_counter()
-        try:
-            return fn(*args, **kwargs)
-        finally:
-            self.seconds += time.perf_counter() - tick
-            self.queries += 1
