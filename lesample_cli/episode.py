@@ -78,9 +78,12 @@ def _visible(graph: SceneGraph, known: set[str]) -> SceneGraph:
 class Episode:
     def __init__(self, world: Executor, detector: Detector, method: Method,
                  catalogue: Catalogue, perception: PerceptionSettings, timeout: float = 900.0,
-                 on_event: Event | None = None):
+                 on_event: Event | None = None, max_failures: int = 5):
         self.world, self.detector, self.method = world, detector, method
         self.catalogue, self.perception, self.timeout = catalogue, perception, timeout
+        self.max_failures = max_failures  # failed actions in a row before giving up
+        self._failures_in_row = 0
+        self._last_failure = ""
         self.emit: Event = on_event or (lambda kind, data: None)
         self.result = EpisodeResult()
         self._looks = 0
@@ -108,6 +111,15 @@ class Episode:
         r = self.result
         return r.planning_time + r.motion_time + r.robot_time
 
+    def _stop_reason(self) -> str | None:
+        """Why the episode must end before the goal: the timeout, or a robot that keeps failing
+        (a physical failure tends to repeat: the same plan fails the same way)."""
+        if self._elapsed() >= self.timeout:
+            return "timeout"
+        if self._failures_in_row >= self.max_failures:
+            return f"stuck: {self._failures_in_row} actions failed in a row ({self._last_failure})"
+        return None
+
     def _observe(self, belief: Belief, obs: Observation) -> Belief:
         r = self.result
         r.actions += 1
@@ -124,8 +136,9 @@ class Episode:
         r.items_total = len(belief.objects)
         self.emit("belief", {"belief": belief})
         while not goal_reached(belief.graph):
-            if self._elapsed() >= self.timeout:
-                r.timed_out, r.stop_reason = True, "timeout"
+            stop = self._stop_reason()
+            if stop:
+                r.timed_out, r.stop_reason = stop == "timeout", stop
                 break
             tick = time.perf_counter()
             try:
@@ -161,7 +174,9 @@ class Episode:
             obs = self.world.execute(action)
             belief = self._observe(belief, obs)
             step = {"action": str(action), "success": obs.success}
+            self._failures_in_row = 0 if obs.success else self._failures_in_row + 1
             if not obs.success:
+                self._last_failure = f"{action}: {obs.failure}"
                 r.failed_actions += 1
                 step["failure"] = obs.failure
                 r.trace.append(step)

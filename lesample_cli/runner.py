@@ -30,6 +30,7 @@ class EpisodeConfig:
     sim: str = "symbolic"
     perception: str = "synthetic"
     timeout: float = 900.0
+    max_failures: int = 5  # failed actions in a row that end an episode
     planner: PlannerOptions = field(default_factory=PlannerOptions)
     sim_options: dict[str, Any] = field(default_factory=dict)
     method_options: dict[str, Any] = field(default_factory=dict)
@@ -52,7 +53,8 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> dict[st
                           catalogue,
                           PerceptionSettings(config.entropy, config.noise, int(perception_seed),
                                              scene.box_slots),
-                          timeout=config.timeout, on_event=on_event)
+                          timeout=config.timeout, on_event=on_event,
+                          max_failures=config.max_failures)
         result = episode.run(lambda: planner.calls)
     finally:
         planner.close()

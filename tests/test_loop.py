@@ -68,3 +68,32 @@ def test_ffreplan_determinises_to_a_solvable_hypothesis(catalogue):
                                   ).decide(belief)
     assert sum(c in heavy for c in decision.hypothesis.values()) == 4
     assert decision.actions and planner.calls == 1
+
+
+def test_a_robot_that_keeps_failing_ends_the_episode(catalogue):
+    """A world whose every place fails: the episode stops after max_failures in a row
+    instead of spinning until the timeout."""
+    import numpy as np
+
+    from lesample_cli.episode import Episode, PerceptionSettings
+    from lesample_cli.methods import MethodContext, method
+    from lesample_cli.planning import TaskPlanner
+    from lesample_cli.world import Observation
+    from sim.symbolic import SymbolicWorld
+    from sim.synthetic import SyntheticDetector
+
+    class DroppingWorld(SymbolicWorld):
+        def execute(self, action):
+            if action.is_pick:
+                return super().execute(action)
+            return Observation(str(action), False, failure="the place sampler found nothing",
+                               graph=self.graph)
+
+    scene = load_scene("s1")
+    planner = TaskPlanner(catalogue=catalogue)
+    episode = Episode(DroppingWorld(scene), SyntheticDetector(catalogue),
+                      method("lesample")(MethodContext(planner, catalogue, np.random.default_rng(0))),
+                      catalogue, PerceptionSettings(0.1, "smooth", 0, 4), max_failures=3)
+    result = episode.run(lambda: planner.calls)
+    assert result.stop_reason.startswith("stuck: 3 actions failed in a row")
+    assert result.failed_actions == 3 and not result.success and not result.timed_out
