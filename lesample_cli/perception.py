@@ -9,7 +9,6 @@ lives in ``sim/`` because it reads the simulator's ground truth, as a sensor mod
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
 from typing import Any, Callable, Protocol, Sequence
 
@@ -19,6 +18,7 @@ from lesample_cli.belief import Belief, ObjectBelief
 from lesample_cli.catalogue import Catalogue
 from lesample_cli.entropy import inject
 from lesample_cli.scenegraph import BOX, SceneGraph
+from lesample_cli.registry import load
 
 
 @dataclass(frozen=True)
@@ -43,10 +43,7 @@ DETECTORS: dict[str, str] = {
 
 
 def detector(name: str) -> Callable[..., Detector]:
-    if name not in DETECTORS:
-        raise ValueError(f"unknown perception {name!r} (known: {', '.join(DETECTORS)})")
-    module, attr = DETECTORS[name].split(":")
-    return getattr(importlib.import_module(module), attr)
+    return load(DETECTORS, name, "perception")
 
 
 def belief_from_detections(detections: Sequence[Detection], catalogue: Catalogue,

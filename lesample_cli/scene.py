@@ -29,7 +29,7 @@ from lesample_cli.catalogue import Catalogue, default_catalogue
 from lesample_cli.errors import FormatError
 from lesample_cli.fileio import display_name, load_yaml
 from lesample_cli.grocery import NAME
-from lesample_cli.scenegraph import BOX, HAND, TABLE, SceneGraph
+from lesample_cli.scenegraph import BOX, TABLE, SceneGraph
 
 FORMAT = "lesample-scene"
 VERSION = 1

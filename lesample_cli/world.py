@@ -12,13 +12,13 @@ light ones never pay for pybullet.
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
 from lesample_cli.grocery import Action
 from lesample_cli.scene import Scene
 from lesample_cli.scenegraph import SceneGraph
+from lesample_cli.registry import load
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,4 @@ SIMULATORS: dict[str, str] = {
 
 
 def simulator(name: str) -> Callable[..., Executor]:
-    if name not in SIMULATORS:
-        raise ValueError(f"unknown simulator {name!r} (known: {', '.join(SIMULATORS)})")
-    module, attr = SIMULATORS[name].split(":")
-    return getattr(importlib.import_module(module), attr)
+    return load(SIMULATORS, name, "simulator")

@@ -2,7 +2,6 @@
 exit code (the README's table), never a traceback and never half an output file."""
 
 import json
-import os
 import signal
 import subprocess
 import sys

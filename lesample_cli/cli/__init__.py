@@ -9,6 +9,7 @@ from __future__ import annotations
 import importlib
 import os
 import sys
+from typing import NoReturn
 
 import click
 
@@ -40,7 +41,7 @@ HELP = {
 }
 
 
-def fail(message: str, code: int) -> "NoReturn":  # noqa: F821
+def fail(message: str, code: int) -> NoReturn:
     click.echo(f"lesample: error: {message}", err=True)
     sys.exit(code)
 

@@ -8,10 +8,10 @@ them to execute before asking it again (None: all, until Validate fails).
 
 from __future__ import annotations
 
-import importlib
 from typing import Callable
 
 from lesample_cli.methods.base import Decision, Method, MethodContext
+from lesample_cli.registry import load
 
 METHODS: dict[str, str] = {
     "lesample": "lesample_cli.methods.lesample:LESample",
@@ -23,10 +23,7 @@ METHODS: dict[str, str] = {
 
 
 def method(name: str) -> Callable[[MethodContext], Method]:
-    if name not in METHODS:
-        raise ValueError(f"unknown method {name!r} (known: {', '.join(METHODS)})")
-    module, attr = METHODS[name].split(":")
-    return getattr(importlib.import_module(module), attr)
+    return load(METHODS, name, "method")
 
 
 __all__ = ["METHODS", "Decision", "Method", "MethodContext", "method"]
