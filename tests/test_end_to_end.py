@@ -1,0 +1,17 @@
+"""The whole pipeline on pixels and physics: the trained detector perceives the head camera's
+image, LESAMPLE plans with Fast Downward, the simulated Digit packs with BiRRT motions."""
+
+from lesample_cli.runner import EpisodeConfig, run_episode
+
+
+def test_lesample_packs_a_scene_from_images_in_pybullet():
+    events = []
+    record = run_episode(EpisodeConfig(scene="s1", entropy=0.3, sim="pybullet",
+                                       perception="detector", seed=0),
+                         on_event=lambda kind, data: events.append((kind, data)))
+    r = record["result"]
+    assert r["success"] and r["items_packed"] == 8, r["arrangement_errors"]
+    first_belief = next(data["belief"] for kind, data in events if kind == "belief")
+    assert first_belief.provenance["perception"] == "detector"
+    assert abs(first_belief.entropy - 0.3) < 0.005
+    assert r["motion_time"] > 0 and r["robot_time"] > 0
