@@ -11,5 +11,5 @@ items:
   - {id: o4, class: sugar_box, support: table, xy: [-0.09, -0.42]}
   - {id: o5, class: mustard_bottle, support: o4}
   - {id: o6, class: tuna_fish_can, support: o5}
-  - {id: o7, class: potted_meat_can, support: table, xy: [-0.09, -0.55]}
+  - {id: o7, class: potted_meat_can, support: table, xy: [-0.12, 0.47]}
   - {id: o8, class: master_chef_can, support: table, xy: [0.06, -0.41]}

@@ -27,7 +27,10 @@ from sim.stage import DT, Stage
 APPROACH_CONE = math.radians(50)  # widest forearm tilt from vertical we accept
 SWIVELS = 24  # swivel angles tried per contact point
 LIFT = 0.10  # m: pre-grasp and pre-place poses stand this high above the contact
-HOVER = 0.004  # m: a placed item is released this far above its surface
+HOVER = 0.016  # m: a placed item is released this far above its surface: the held item's
+# top sits at the cup's contact point, and a cup tilted with the forearm sinks its rim up to
+# CUP_RADIUS * sin(APPROACH_CONE) = 15 mm into it; released lower, the kinematic cup pins the
+# item onto what is below and shoves it (it toppled s2's stack on the big can)
 SEAL_GAP = 0.008  # m: the cup stops this far above a top face and the suction pulls the item up
 # (a tilted cup pressed onto the face would shove the item)
 PLACE_SAMPLES = 40  # placement poses sampled per place
