@@ -87,13 +87,18 @@ def test_depth_back_projects_to_the_table_top():
     assert np.all(np.abs(pts[:, :2] - layout.TABLE_CENTER) <= half)
 
 
-def test_detector_reports_visible_items_with_their_supports(tmp_path, catalogue):
-    scene = load_scene(str(write_scene(tmp_path, CLEAR_SCENE, "clear")), catalogue)
+def detect_in(tmp_path, text: str, name: str, catalogue):
+    """The scene written from ``text`` and the detector's detections in it, by id."""
+    scene = load_scene(str(write_scene(tmp_path, text, name)), catalogue)
     world = StaticWorld(scene, catalogue)
     try:
-        detections = {d.id: d for d in ImageDetector(catalogue).detect(world)}
+        return scene, {d.id: d for d in ImageDetector(catalogue).detect(world)}
     finally:
         world.close()
+
+
+def test_detector_reports_visible_items_with_their_supports(tmp_path, catalogue):
+    scene, detections = detect_in(tmp_path, CLEAR_SCENE, "clear", catalogue)
     assert sorted(detections) == [i.id for i in scene.items]
     for item in scene.items:
         d = detections[item.id]
@@ -104,12 +109,7 @@ def test_detector_reports_visible_items_with_their_supports(tmp_path, catalogue)
 
 
 def test_a_hidden_item_is_not_reported(tmp_path, catalogue):
-    scene = load_scene(str(write_scene(tmp_path, HIDDEN_SCENE, "hidden")), catalogue)
-    world = StaticWorld(scene, catalogue)
-    try:
-        detections = {d.id: d for d in ImageDetector(catalogue).detect(world)}
-    finally:
-        world.close()
+    _, detections = detect_in(tmp_path, HIDDEN_SCENE, "hidden", catalogue)
     assert sorted(detections) == ["o2", "o3"]
     assert detections["o2"].support == "table"  # what cannot be seen cannot be a support
 
