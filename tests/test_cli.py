@@ -24,7 +24,9 @@ def one_line_error(result, code, *fragments):
 
 def test_help_lists_the_subcommands_with_examples():
     top = run_cli("--help")
-    for command in ("perceive", "sample", "plan", "execute", "loop"):
+    from lesample_cli.cli import SUBCOMMANDS
+
+    for command in SUBCOMMANDS:
         assert command in top.stdout
         sub = run_cli(command, "--help")
         assert sub.returncode == 0 and "Example" in sub.stdout
@@ -70,6 +72,7 @@ def test_loop_writes_its_record(tmp_path):
     assert result.returncode == 0, result.stderr
     record = json.loads(out.read_text())
     assert record["result"]["success"] and record["seed"] == 1
+    assert (record["sim"], record["perception"]) == ("pybullet", "detector")  # the defaults
     assert "success" in result.stdout and "plan calls" in result.stdout
 
 

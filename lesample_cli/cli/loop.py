@@ -24,8 +24,10 @@ from lesample_cli.world import SIMULATORS
 @seed_option
 @click.option("--sim", type=click.Choice(list(SIMULATORS)), default="pybullet",
               show_default=True)
-@click.option("--perception", type=click.Choice(list(DETECTORS)), default="synthetic",
-              show_default=True)
+@click.option("--perception", type=click.Choice(list(DETECTORS)), default=None,
+              help="detector: the trained model on the head camera's images (the default with "
+                   "--sim pybullet); synthetic: the simulated detector (the default, and the only "
+                   "choice, with --sim symbolic, which renders no images).")
 @click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=900.0,
               show_default=True,
               help="Seconds of episode time (planning + motion planning + robot time).")
@@ -42,7 +44,7 @@ from lesample_cli.world import SIMULATORS
 @click.option("--snapshot", default=None, help="pybullet: a PNG of the final box.")
 @click.option("--quiet", "-q", is_flag=True, help="Only the summary.")
 def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: str,
-         perception: str, timeout: float, json_out: str | None, search: str | None,
+         perception: str | None, timeout: float, json_out: str | None, search: str | None,
          alias: str | None, driver: str | None, fd: str, gui: bool, record: str | None,
          snapshot: str | None, quiet: bool) -> None:
     """Pack a scene with a method, replanning after every failed Validate.
@@ -56,6 +58,10 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
     from lesample_cli.cli.view import LoopView, summary_table
     from lesample_cli.runner import EpisodeConfig, run_episode
 
+    if perception is None:
+        perception = "detector" if sim == "pybullet" else "synthetic"
+    if perception == "detector" and sim != "pybullet":
+        raise click.UsageError("--perception detector needs --sim pybullet (images)")
     sim_options = {"gui": gui, "record": record, "snapshot": snapshot, "seed": seed} \
         if sim == "pybullet" else {}
     config = EpisodeConfig(scene=scene, entropy=entropy, method=method, noise=noise, seed=seed,
