@@ -1,4 +1,4 @@
-# Scene s5: two stacks of three, heavy and light mixed, and one pair.
+# Scene s5: two stacks of three, heavy and light mixed, and two items standing alone.
 # Item positions are in the table frame (metres): x away from the robot, y to its left.
 format: lesample-scene
 version: 1
