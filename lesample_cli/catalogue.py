@@ -54,9 +54,10 @@ class Catalogue:
     def is_heavy(self, name: str) -> bool:
         return self[name].heavy
 
-    @property
-    def heavy_classes(self) -> set[str]:
-        return {c.name for c in self.classes if c.heavy}
+    @functools.cached_property
+    def heavy_classes(self) -> frozenset[str]:
+        """Asked for on every hypothesis drawn: computed once."""
+        return frozenset(c.name for c in self.classes if c.heavy)
 
 
 def _parse_class(entry: dict, threshold: float, source: str) -> ItemClass:

@@ -20,7 +20,7 @@ import json
 import math
 import re
 from dataclasses import dataclass
-from typing import Mapping
+from typing import AbstractSet, Mapping
 
 from lesample_cli.errors import FormatError
 from lesample_cli.scenegraph import BOX, HAND, TABLE, SceneGraph
@@ -132,7 +132,7 @@ def arrangement_errors(graph: SceneGraph, heavy: Mapping[str, bool]) -> list[str
     return errors
 
 
-def problem_pddl(graph: SceneGraph, hypothesis: Mapping[str, str], heavy_classes: set[str],
+def problem_pddl(graph: SceneGraph, hypothesis: Mapping[str, str], heavy_classes: AbstractSet[str],
                  name: str = "grocery") -> str:
     """A PDDL problem for ``grocery.pddl``: the structure of ``graph`` with the classes of
     ``hypothesis`` (object id -> class); the hypothesis rides along in a comment line."""
@@ -191,13 +191,13 @@ def feasible(graph: SceneGraph, heavy: Mapping[str, bool]) -> bool:
 
 
 def hypothesis_feasible(graph: SceneGraph, hypothesis: Mapping[str, str],
-                        heavy_classes: set[str]) -> bool:
+                        heavy_classes: AbstractSet[str]) -> bool:
     """``feasible`` for a hypothesis given as object id -> class."""
     return feasible(graph, {o: c in heavy_classes for o, c in hypothesis.items()})
 
 
 def most_probable_feasible(graph: SceneGraph, probs: Mapping[str, Mapping[str, float]],
-                           heavy_classes: set[str]) -> dict[str, str] | None:
+                           heavy_classes: AbstractSet[str]) -> dict[str, str] | None:
     """The most probable hypothesis whose goal is reachable (``feasible``), or None.
 
     The beliefs are independent per object and feasibility depends only on how many objects

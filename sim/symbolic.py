@@ -48,7 +48,7 @@ class SymbolicWorld:
             support = self.graph.support[item.id]
             moved = support != item.on or self.graph.slot.get(item.id) != item.slot
             items.append(replace(item, on=support, slot=self.graph.slot.get(item.id),
-                                 xy=None if moved and support != "table" else item.xy,
+                                 xy=item.xy if support == "table" else None,
                                  pose=None) if moved else item)
         return replace(self.initial, items=tuple(items))
 

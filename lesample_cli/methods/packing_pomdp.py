@@ -18,7 +18,7 @@ the first free slot is offered. What is left to decide is the order of the picks
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping
+from typing import AbstractSet, Mapping
 
 import numpy as np
 
@@ -53,7 +53,7 @@ class Step:
 class PackingModel:
     """The generative model G(s, a) -> (s', o, r) and the action sets, over one catalogue."""
 
-    def __init__(self, heavy_classes: set[str], preferred: bool = True):
+    def __init__(self, heavy_classes: AbstractSet[str], preferred: bool = True):
         self.heavy_classes = heavy_classes
         self.preferred = preferred  # False: (nearly) every possible action, to measure the narrowing
 
@@ -136,7 +136,7 @@ def _pick(graph: SceneGraph, obj: str) -> Action:
     return Action("unstack", (obj, below))
 
 
-def _all_actions(state: PackingState, heavy_classes: set[str]) -> list[Action]:
+def _all_actions(state: PackingState, heavy_classes: AbstractSet[str]) -> list[Action]:
     """Every action whose preconditions hold, except packs that the held item's observed
     weight rules out (they would fail at no cost in time and stall the episode)."""
     graph = state.graph
