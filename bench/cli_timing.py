@@ -12,9 +12,9 @@ import subprocess
 import sys
 import time
 
-import problems
+from lesample import problems
 
-LESAMPLE = [sys.executable, "-m", "lesample_cli"]
+LESAMPLE = [sys.executable, "-m", "lesample"]
 
 
 def timed(argv: list[str], runs: int) -> list[float]:

@@ -1,6 +1,6 @@
 """Accuracy, calibration and speed of the image detector, on renders it was never trained on.
 
-Test scenes come from the ``test`` seed stream of ``lesample_cli.detector.data`` (disjoint from
+Test scenes come from the ``test`` seed stream of ``lesample.detector.data`` (disjoint from
 the training and validation streams). Reports top-1 accuracy, per-class recall, the expected
 calibration error of the top-1 confidence (15 equal-width bins) and the class-wise ECE, the
 confusion matrix as a PNG, and the time per scene of the detector on the shipped scenes.
@@ -69,9 +69,9 @@ def draw_confusion(matrix: np.ndarray, names: tuple[str, ...], path: Path) -> No
 
 def timing(weights: str | None, repeats: int) -> dict[str, float]:
     """Median milliseconds per scene on the shipped scenes: render, and detect on the frame."""
-    from lesample_cli.detector.model import ImageDetector, capture
-    from lesample_cli.scene import SHIPPED, load_scene
-    from sim.static_world import camera_world
+    from lesample.detector.model import ImageDetector, capture
+    from lesample.core.scene import SHIPPED, load_scene
+    from lesample.sim.static_world import camera_world
 
     detector = ImageDetector(weights=weights)
     render_ms, detect_ms = [], []
@@ -94,8 +94,8 @@ def timing(weights: str | None, repeats: int) -> dict[str, float]:
 def evaluate(args) -> dict:
     import torch
 
-    from lesample_cli.detector.data import render_split
-    from lesample_cli.detector.net import load_classifier
+    from lesample.detector.data import render_split
+    from lesample.detector.net import load_classifier
 
     torch.set_num_threads(args.threads)
     classifier = load_classifier(args.weights)

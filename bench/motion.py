@@ -14,10 +14,10 @@ import time
 
 import numpy as np
 
-from lesample_cli.scene import load_scene
-from sim import layout
-from sim.motion import birrt
-from sim.pybullet_world import PybulletWorld
+from lesample.core.scene import load_scene
+from lesample.sim import layout
+from lesample.sim.motion import birrt
+from lesample.sim.pybullet_world import PybulletWorld
 
 
 def goals(world: PybulletWorld, arm) -> list[np.ndarray]:

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from lesample_cli.catalogue import default_catalogue
-from lesample_cli.entropy import NOISE_MODELS, inject
-from lesample_cli.scene import SHIPPED, load_scene
-from sim.synthetic import SyntheticDetector
+from lesample.core.catalogue import default_catalogue
+from lesample.core.entropy import NOISE_MODELS, inject
+from lesample.core.scene import SHIPPED, load_scene
+from lesample.sim.synthetic import SyntheticDetector
 
 ENTROPIES = (0.1, 0.3, 0.5, 0.7, 0.9)
 SEEDS = 200

@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import statistics
 
-from lesample_cli.runner import EpisodeConfig, run_episode
+from lesample.loop.runner import EpisodeConfig, run_episode
 
 PAPER_TIME_PER_ACTION = 11.5  # s, Table I, LESAMPLE at H 0.3-0.5
 

@@ -21,10 +21,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from fd_wrapper.planner import (DEFAULT_SEARCH, ENV_DRIVER, FD_PLAN_FOUND, PlanResult,
+from lesample.fd_wrapper.planner import (DEFAULT_SEARCH, ENV_DRIVER, FD_PLAN_FOUND, PlanResult,
                                 _cost, _raise_for, _search_time, find_driver, plan, read_plan)
-from fd_wrapper.process import run
-from lesample_cli.errors import PDDLError, PlannerError, PlannerTimeout
+from lesample.fd_wrapper.process import run
+from lesample.errors import PDDLError, PlannerError, PlannerTimeout
 
 _translator = None
 

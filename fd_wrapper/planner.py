@@ -17,8 +17,8 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from fd_wrapper.process import run
-from lesample_cli.errors import (NoPlanError, PDDLError, PlannerError, PlannerNotFound,
+from lesample.fd_wrapper.process import run
+from lesample.errors import (NoPlanError, PDDLError, PlannerError, PlannerNotFound,
                                  PlannerOutOfMemory, PlannerTimeout, UnsolvableError)
 
 ENV_DRIVER = "LESAMPLE_FAST_DOWNWARD"

@@ -1,3 +1,3 @@
-from lesample_cli.cli import main
+from lesample.cli import main
 
 main()

@@ -1,6 +1,6 @@
 """Exit codes and the one exception hierarchy that carries them.
 
-Library code raises; only the CLI layer (``lesample_cli.cli``) turns an exception into a
+Library code raises; only the CLI layer (``lesample.cli``) turns an exception into a
 one-line message and an exit code.  The codes are grouped by tens, as Fast Downward's
 ``driver/returncodes.py`` groups its own: success, then outcomes where no plan or no goal was
 reached, then resource limits, then input errors, then a missing or broken planner.

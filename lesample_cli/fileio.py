@@ -11,7 +11,7 @@ from typing import Any
 
 import yaml
 
-from lesample_cli.errors import FileError, FormatError
+from lesample.errors import FileError, FormatError
 
 STDIO = "-"
 

@@ -20,9 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from sim import digit
-from sim.motion import CollisionChecker, Held, birrt, time_parameterize
-from sim.stage import DT, Stage
+from lesample.sim import digit
+from lesample.sim.motion import CollisionChecker, Held, birrt, time_parameterize
+from lesample.sim.stage import DT, Stage
 
 APPROACH_CONE = math.radians(50)  # widest forearm tilt from vertical we accept
 SWIVELS = 24  # swivel angles tried per contact point

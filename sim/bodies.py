@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pybullet as p
 
-from lesample_cli.catalogue import ItemClass
+from lesample.core.catalogue import ItemClass
 
 LABEL_HEIGHT = 0.45  # the label band covers this fraction of an item's height
 LABEL_INSET = 0.002  # metres the band stands proud of the body, so it renders on top

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from sim import layout
+from lesample.sim import layout
 
 JOINTS = ("shoulder_roll", "shoulder_pitch", "shoulder_yaw", "elbow")
 LIMITS = np.array([1.309, 2.5307, 1.7453, 1.3526])  # rad, +- (FACTS.md)

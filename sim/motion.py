@@ -18,7 +18,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from sim.digit import CUP_LINK, LIMITS, SPEEDS, Arm, cup_pose, set_joints
+from lesample.sim.digit import CUP_LINK, LIMITS, SPEEDS, Arm, cup_pose, set_joints
 
 ou.setLogLevel(ou.LogLevel.LOG_NONE)
 

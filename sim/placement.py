@@ -12,10 +12,10 @@ import math
 
 import numpy as np
 
-from lesample_cli.catalogue import ItemClass
-from sim import layout
-from sim.actions import MARGIN, PLACE_SAMPLES
-from sim.stage import Stage, slot_centres
+from lesample.core.catalogue import ItemClass
+from lesample.sim import layout
+from lesample.sim.actions import MARGIN, PLACE_SAMPLES
+from lesample.sim.stage import Stage, slot_centres
 
 REACH_X, REACH_Y = 0.48, 0.60  # m, world: how far out and to the side put-downs may go
 

@@ -1,5 +1,5 @@
 """The physical simulator: a Digit-like robot with suction cups packs the groceries in pybullet
-(Section VI-D of the paper), behind the Executor protocol of lesample_cli.world.
+(Section VI-D of the paper), behind the Executor protocol of lesample.loop.world.
 
 Each action is checked against the true world first (grocery.violation with the true
 weights, as the symbolic simulator does), then carried out physically: BiRRT arm motions,
@@ -15,22 +15,22 @@ import time
 from dataclasses import replace
 from typing import Callable
 
-from sim.quiet import import_pybullet
+from lesample.sim.quiet import import_pybullet
 
 p = import_pybullet()
 
 import numpy as np  # noqa: E402  (after the quiet pybullet import, which must come first)
 
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.grocery import Action, slot_number, violation
-from lesample_cli.scene import Scene
-from lesample_cli.scenegraph import BOX, HAND, TABLE
-from lesample_cli.world import Observation
-from sim import digit, layout, placement
-from sim.actions import Hands
-from sim.motion import seed_ompl
-from sim.recording import Recorder, write_snapshot
-from sim.stage import DT, SETTLE_TIME, build_stage, derive_graph, physical_errors
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.domains.grocery import Action, slot_number, violation
+from lesample.core.scene import Scene
+from lesample.core.scenegraph import BOX, HAND, TABLE
+from lesample.loop.world import Observation
+from lesample.sim import digit, layout, placement
+from lesample.sim.actions import Hands
+from lesample.sim.motion import seed_ompl
+from lesample.sim.recording import Recorder, write_snapshot
+from lesample.sim.stage import DT, SETTLE_TIME, build_stage, derive_graph, physical_errors
 
 # Who names the item in the hand: (object id, true class) -> class. The paper's Validate
 # sees the true class; a noisy in-hand classifier can be passed instead.

@@ -9,8 +9,8 @@ import imageio.v2 as imageio
 import numpy as np
 import pybullet as p
 
-from lesample_cli.errors import FileError
-from sim import layout
+from lesample.errors import FileError
+from lesample.sim import layout
 
 FPS = 10  # frames per simulated second
 SIZE = (480, 360)  # width, height

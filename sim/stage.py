@@ -13,12 +13,12 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from lesample_cli.catalogue import Catalogue, ItemClass
-from lesample_cli.scene import Scene
-from lesample_cli.scenegraph import BOX, HAND, TABLE, SceneGraph
-from sim import layout
-from sim.bodies import create_item
-from sim.static_world import build_fixtures, placements
+from lesample.core.catalogue import Catalogue, ItemClass
+from lesample.core.scene import Scene
+from lesample.core.scenegraph import BOX, HAND, TABLE, SceneGraph
+from lesample.sim import layout
+from lesample.sim.bodies import create_item
+from lesample.sim.static_world import build_fixtures, placements
 
 DT = 1.0 / 240.0  # pybullet's default step
 SETTLE_TIME = 1.0  # s of physics before the episode starts

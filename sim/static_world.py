@@ -13,13 +13,13 @@ from __future__ import annotations
 
 import pybullet as p
 
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.grocery import Action
-from lesample_cli.scene import Scene
-from lesample_cli.world import Observation
-from sim import layout
-from sim.bodies import create_box_body, create_item
-from sim.symbolic import SymbolicWorld
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.domains.grocery import Action
+from lesample.core.scene import Scene
+from lesample.loop.world import Observation
+from lesample.sim import layout
+from lesample.sim.bodies import create_box_body, create_item
+from lesample.sim.symbolic import SymbolicWorld
 
 TABLE_RGBA = (0.55, 0.42, 0.30, 1.0)
 TOTE_RGBA = (0.20, 0.45, 0.30, 1.0)
@@ -85,7 +85,7 @@ def camera_world(scene: Scene, catalogue: Catalogue | None = None):
     """A world the head camera can look at: the physical simulator when it is installed,
     else this static one."""
     try:
-        from sim.pybullet_world import PybulletWorld
+        from lesample.sim.pybullet_world import PybulletWorld
     except ImportError:
         return StaticWorld(scene, catalogue)
     return PybulletWorld(scene, catalogue)

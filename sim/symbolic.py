@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.grocery import Action, apply, arrangement_errors, violation
-from lesample_cli.scene import Scene
-from lesample_cli.scenegraph import SceneGraph
-from lesample_cli.world import Observation
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.domains.grocery import Action, apply, arrangement_errors, violation
+from lesample.core.scene import Scene
+from lesample.core.scenegraph import SceneGraph
+from lesample.loop.world import Observation
 
 # Nominal seconds per pick or place on the symbolic robot: the paper's measured average time
 # per action for LESAMPLE (Table I, 11.5 s) includes its planning; this is the motion alone.

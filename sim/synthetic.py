@@ -7,8 +7,8 @@ its confidence vectors.
 
 from __future__ import annotations
 
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.perception import Detection
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.loop.perception import Detection
 
 TRUE_CONFIDENCE = 0.97
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from lesample_cli.catalogue import default_catalogue
+from lesample.core.catalogue import default_catalogue
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(__file__).resolve().parent / "data"
@@ -23,7 +23,7 @@ def catalogue():
 def run_cli(*args: str, stdin: str | None = None, cwd: str | os.PathLike | None = None,
             env: dict | None = None, timeout: float = 120) -> subprocess.CompletedProcess:
     """The real ``lesample`` command, as a separate process."""
-    return subprocess.run([sys.executable, "-m", "lesample_cli", *map(str, args)], input=stdin,
+    return subprocess.run([sys.executable, "-m", "lesample", *map(str, args)], input=stdin,
                           capture_output=True, text=True, cwd=cwd, timeout=timeout,
                           env={**os.environ, **(env or {})})
 

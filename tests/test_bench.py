@@ -13,8 +13,9 @@ from collections import Counter
 
 import pytest
 
-from lesample_cli.backends import run_ray, run_serial
-from lesample_cli.experiment import Protocol, ResultsFile, pending
+from lesample.experiment.backends import run_ray, run_serial
+from lesample.experiment.protocol import ExperimentProtocol, pending
+from lesample.experiment.results import ResultsFile
 from tests.conftest import run_cli
 
 SMALL = ["--methods", "lesample,ffreplan", "--scenes", "s1", "--entropies", "0.3,0.5",
@@ -27,7 +28,7 @@ def _keys(path) -> Counter:
 
 def test_killed_bench_resumes_and_runs_each_episode_once(tmp_path):
     out = tmp_path / "results.jsonl"
-    args = [sys.executable, "-m", "lesample_cli", "bench", *SMALL, "-o", str(out)]
+    args = [sys.executable, "-m", "lesample", "bench", *SMALL, "-o", str(out)]
     proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     try:
@@ -51,7 +52,7 @@ def test_killed_bench_resumes_and_runs_each_episode_once(tmp_path):
 
 
 def _small_results(tmp_path):
-    protocol = Protocol(methods=("lesample", "ffreplan", "pomcp-er"), scenes=("s1",),
+    protocol = ExperimentProtocol(methods=("lesample", "ffreplan", "pomcp-er"), scenes=("s1",),
                         entropies=(0.3, 0.7), runs=1, noises=("smooth", "calibrated"))
     results = ResultsFile(tmp_path / "small.jsonl")
     for record in run_serial(protocol, pending(protocol, results.done())):
@@ -81,7 +82,7 @@ def test_report_rejects_a_file_without_episodes(tmp_path):
 @pytest.mark.slow
 def test_ray_backend_runs_two_episodes_locally():
     pytest.importorskip("ray", reason="ray is not installed (pip install 'lesample[ray]')")
-    protocol = Protocol(methods=("ffreplan",), scenes=("s1",), entropies=(0.3,), runs=2)
+    protocol = ExperimentProtocol(methods=("ffreplan",), scenes=("s1",), entropies=(0.3,), runs=2)
     records = list(run_ray(protocol, protocol.episodes(), "local", workers=2))
     assert sorted(r["key"] for r in records) == sorted(s.key for s in protocol.episodes())
     assert all(r["result"]["success"] for r in records)

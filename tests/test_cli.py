@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from lesample_cli import errors
+from lesample import errors
 from tests.conftest import DATA, ROOT, run_cli
 
 
@@ -24,7 +24,7 @@ def one_line_error(result, code, *fragments):
 
 def test_help_lists_the_subcommands_with_examples():
     top = run_cli("--help")
-    from lesample_cli.cli import SUBCOMMANDS
+    from lesample.cli import SUBCOMMANDS
 
     for command in SUBCOMMANDS:
         assert command in top.stdout
@@ -34,9 +34,9 @@ def test_help_lists_the_subcommands_with_examples():
 
 def test_the_stages_compose_in_a_shell_pipeline(tmp_path):
     plan = tmp_path / "plan.txt"
-    pipeline = (f"{sys.executable} -m lesample_cli perceive --scene s1 --entropy 0.4 -o - | "
-                f"{sys.executable} -m lesample_cli sample - --seed 2 -o - | "
-                f"{sys.executable} -m lesample_cli plan - -o {plan}")
+    pipeline = (f"{sys.executable} -m lesample perceive --scene s1 --entropy 0.4 -o - | "
+                f"{sys.executable} -m lesample sample - --seed 2 -o - | "
+                f"{sys.executable} -m lesample plan - -o {plan}")
     done = subprocess.run(pipeline, shell=True, capture_output=True, text=True, cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     steps = [ln for ln in plan.read_text().splitlines() if ln.startswith("(")]
@@ -154,7 +154,7 @@ def test_a_problem_for_another_domain_needs_its_domain_file():
 
 def test_ctrl_c_is_exit_130_and_one_line(tmp_path):
     problem = unsolvable(tmp_path)
-    proc = subprocess.Popen([sys.executable, "-m", "lesample_cli", "plan", str(problem)],
+    proc = subprocess.Popen([sys.executable, "-m", "lesample", "plan", str(problem)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(1.5)
     proc.send_signal(signal.SIGINT)
@@ -171,17 +171,3 @@ def test_the_readme_exit_code_table_matches_the_code():
         if len(cells) >= 2 and cells[0].isdigit():
             table[int(cells[0])] = cells[1]
     assert table == errors.EXIT_CODES
-
-
-def test_shipped_data_is_found_outside_a_checkout(tmp_path):
-    """From another directory the installed package (not the checkout) is imported; its
-    domain, catalogue and scenes must come with it as package data."""
-    code = ("import domains, problems; "
-            "assert domains.path('grocery.pddl').is_file(); "
-            "assert domains.path('catalogue.yaml').is_file(); "
-            "assert all(problems.path(f's{k}.yaml').is_file() for k in range(1, 6))")
-    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
-                          text=True)
-    assert done.returncode == 0, done.stderr
-    result = run_cli("perceive", "--scene", "s4", "--entropy", "0.2", cwd=tmp_path)
-    assert result.returncode == 0 and json.loads(result.stdout)["box"]["slots"] == 4

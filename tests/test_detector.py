@@ -9,15 +9,15 @@ import pybullet as p
 import pytest
 import torch
 
-from lesample_cli.detector import camera, geometry
-from lesample_cli.detector.crops import crop_instance
-from lesample_cli.detector.model import ImageDetector
-from lesample_cli.detector.net import SHIPPED_WEIGHTS, load_classifier
-from lesample_cli.detector.train import TrainConfig, train
-from lesample_cli.scene import load_scene
-from sim import layout
-from sim.bodies import create_item
-from sim.static_world import StaticWorld, build_fixtures
+from lesample.detector import camera, geometry
+from lesample.detector.crops import crop_instance
+from lesample.detector.model import ImageDetector
+from lesample.detector.net import SHIPPED_WEIGHTS, load_classifier
+from lesample.detector.train import TrainConfig, train
+from lesample.core.scene import load_scene
+from lesample.sim import layout
+from lesample.sim.bodies import create_item
+from lesample.sim.static_world import StaticWorld, build_fixtures
 from tests.perception_helpers import CLEAR_SCENE, HIDDEN_SCENE, write_scene
 
 # (table-frame x, y, yaw): two fixed places per class, left and right of the tote.

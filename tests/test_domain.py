@@ -4,20 +4,20 @@ every shipped scene replayed to the goal."""
 import numpy as np
 import pytest
 
-import domains
-import fd_wrapper
-from lesample_cli.errors import UnsolvableError
-from lesample_cli.grocery import (Action, apply, arrangement_errors, feasible, goal_reached,
+from lesample.domains import grocery
+from lesample import fd_wrapper
+from lesample.errors import UnsolvableError
+from lesample.domains.grocery import (Action, apply, arrangement_errors, feasible, goal_reached,
                                   problem_pddl,
                                   read_hypothesis, violation)
-from lesample_cli.perception import belief_from_detections
-from lesample_cli.sampling import sample
-from lesample_cli.scene import SHIPPED, load_scene
-from lesample_cli.scenegraph import SceneGraph
-from sim.synthetic import SyntheticDetector
+from lesample.loop.perception import belief_from_detections
+from lesample.core.sampling import sample
+from lesample.core.scene import SHIPPED, load_scene
+from lesample.core.scenegraph import SceneGraph
+from lesample.sim.synthetic import SyntheticDetector
 from tests.pddl_facts import goal_facts, init_facts
 
-DOMAIN = domains.path("grocery.pddl")
+DOMAIN = grocery.DOMAIN_PDDL
 HEAVY = {"master_chef_can", "cracker_box", "sugar_box", "mustard_bottle"}
 
 

@@ -1,7 +1,7 @@
 """The whole pipeline on pixels and physics: the trained detector perceives the head camera's
 image, LESAMPLE plans with Fast Downward, the simulated Digit packs with BiRRT motions."""
 
-from lesample_cli.runner import EpisodeConfig, run_episode
+from lesample.loop.runner import EpisodeConfig, run_episode
 
 
 def test_lesample_packs_a_scene_from_images_in_pybullet():

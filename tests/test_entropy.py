@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from lesample_cli.entropy import NOISE_MODELS, belief_entropy, inject, object_entropies
+from lesample.core.entropy import NOISE_MODELS, belief_entropy, inject, object_entropies
 
 BASE = np.full((8, 8), 0.03 / 7)
 np.fill_diagonal(BASE, 0.97)

@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import domains
-import fd_wrapper
-from lesample_cli.errors import PDDLError, UnsolvableError
-from lesample_cli.planning import PlannerOptions, TaskPlanner
-from lesample_cli.scene import SHIPPED, load_scene
+from lesample.domains import grocery
+from lesample import fd_wrapper
+from lesample.errors import PDDLError, UnsolvableError
+from lesample.loop.planning import PlannerOptions, TaskPlanner
+from lesample.core.scene import SHIPPED, load_scene
 
 
 def _verdict(solve, domain, problem):
@@ -29,7 +29,7 @@ def test_inprocess_plans_cost_what_the_driver_plans_cost(tmp_path, catalogue, sc
     hypotheses = [load_scene(scene, catalogue).classes] + [
         {o: catalogue.names[int(rng.integers(len(catalogue.names)))] for o in graph.objects}
         for _ in range(2)]
-    domain = str(domains.path("grocery.pddl"))
+    domain = str(grocery.DOMAIN_PDDL)
     for k, hypothesis in enumerate(hypotheses):
         problem = tmp_path / f"p{k}.pddl"
         problem.write_text(planner.problem(graph, hypothesis))
@@ -43,7 +43,7 @@ def test_inprocess_reports_bad_pddl_as_the_driver_does(tmp_path):
                    "(:goal (packed a)))")
     for solve in (fd_wrapper.plan, fd_wrapper.plan_inprocess):
         with pytest.raises(PDDLError):
-            solve(str(domains.path("grocery.pddl")), bad)
+            solve(str(grocery.DOMAIN_PDDL), bad)
 
 
 def test_task_planner_uses_the_inprocess_path_when_asked(catalogue):

@@ -6,11 +6,11 @@ from pathlib import Path
 
 import pytest
 
-import domains
-import fd_wrapper
-from lesample_cli.errors import (PDDLError, PlannerNotFound, PlannerTimeout, UnsolvableError)
-from lesample_cli.grocery import problem_pddl
-from lesample_cli.scene import load_scene
+from lesample.domains import grocery
+from lesample import fd_wrapper
+from lesample.errors import (PDDLError, PlannerNotFound, PlannerTimeout, UnsolvableError)
+from lesample.domains.grocery import problem_pddl
+from lesample.core.scene import load_scene
 from tests.conftest import DATA
 
 BLOCKS = DATA / "blocksworld"
@@ -27,7 +27,7 @@ def test_solves_the_grocery_problem_of_every_shipped_scene(tmp_path, catalogue):
         scene = load_scene(name)
         path = tmp_path / f"{name}.pddl"
         path.write_text(problem_pddl(scene.graph, scene.classes, catalogue.heavy_classes))
-        result = fd_wrapper.plan(domains.path("grocery.pddl"), path)
+        result = fd_wrapper.plan(grocery.DOMAIN_PDDL, path)
         assert len(result.actions) == 16  # one pick and one place per item is optimal here
         assert result.search_time is not None and result.wall > 0
 
@@ -47,7 +47,7 @@ def unsolvable_problem(tmp_path, catalogue) -> Path:
 
 def test_unsolvable_is_its_own_outcome(tmp_path, catalogue):
     with pytest.raises(UnsolvableError) as err:
-        fd_wrapper.plan(domains.path("grocery.pddl"), unsolvable_problem(tmp_path, catalogue),
+        fd_wrapper.plan(grocery.DOMAIN_PDDL, unsolvable_problem(tmp_path, catalogue),
                         search="astar(blind())")
     assert err.value.exit_code == 10
 
@@ -70,7 +70,7 @@ def test_a_timeout_kills_the_whole_planner_tree(tmp_path, catalogue):
     marker = "astar(lmcut(),bound=987654321)"  # an argument only this test's search binary has
     start = time.perf_counter()
     with pytest.raises(PlannerTimeout):
-        fd_wrapper.plan(domains.path("grocery.pddl"), problem, search=marker, time_limit=1.0)
+        fd_wrapper.plan(grocery.DOMAIN_PDDL, problem, search=marker, time_limit=1.0)
     assert time.perf_counter() - start < 6
     time.sleep(0.2)
     assert _processes_mentioning(str(problem)) == []

@@ -5,11 +5,11 @@ import json
 import pytest
 import yaml
 
-from lesample_cli.belief import belief_dict, dump_belief, load_belief, parse_belief
-from lesample_cli.errors import FormatError
-from lesample_cli.perception import belief_from_detections
-from lesample_cli.scene import SHIPPED, dump_scene, load_scene, parse_scene
-from sim.synthetic import SyntheticDetector
+from lesample.core.belief import belief_dict, dump_belief, load_belief, parse_belief
+from lesample.errors import FormatError
+from lesample.loop.perception import belief_from_detections
+from lesample.core.scene import SHIPPED, dump_scene, load_scene, parse_scene
+from lesample.sim.synthetic import SyntheticDetector
 
 SCENE = {"format": "lesample-scene", "version": 1, "name": "t", "box": {"slots": 2},
          "items": [{"id": "o1", "class": "sugar_box", "support": "table", "xy": [0, 0.4]},

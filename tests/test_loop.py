@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from lesample_cli.runner import EpisodeConfig, run_episode
-from lesample_cli.scene import SHIPPED, load_scene
+from lesample.loop.runner import EpisodeConfig, run_episode
+from lesample.core.scene import SHIPPED, load_scene
 
 
 @pytest.mark.parametrize("entropy", [0.1, 0.4, 0.9])
@@ -52,9 +52,9 @@ def test_ffreplan_determinises_to_a_solvable_hypothesis(catalogue):
     still plan, for the most probable hypothesis that fits the box."""
     import numpy as np
 
-    from lesample_cli.belief import Belief, ObjectBelief
-    from lesample_cli.methods import MethodContext, method
-    from lesample_cli.planning import TaskPlanner
+    from lesample.core.belief import Belief, ObjectBelief
+    from lesample.methods import MethodContext, method
+    from lesample.loop.planning import TaskPlanner
 
     scene = load_scene("s1")
     heavy = catalogue.heavy_classes
@@ -75,12 +75,12 @@ def test_a_robot_that_keeps_failing_ends_the_episode(catalogue):
     instead of spinning until the timeout."""
     import numpy as np
 
-    from lesample_cli.episode import Episode, PerceptionSettings
-    from lesample_cli.methods import MethodContext, method
-    from lesample_cli.planning import TaskPlanner
-    from lesample_cli.world import Observation
-    from sim.symbolic import SymbolicWorld
-    from sim.synthetic import SyntheticDetector
+    from lesample.loop.episode import Episode, PerceptionSettings
+    from lesample.methods import MethodContext, method
+    from lesample.loop.planning import TaskPlanner
+    from lesample.loop.world import Observation
+    from lesample.sim.symbolic import SymbolicWorld
+    from lesample.sim.synthetic import SyntheticDetector
 
     class DroppingWorld(SymbolicWorld):
         def execute(self, action):

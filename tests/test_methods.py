@@ -6,18 +6,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lesample_cli.methods import METHODS, MethodContext, method
-from lesample_cli.methods.bpstream import ObjectParticles
-from lesample_cli.methods.packing_pomdp import (DONE, R_GOAL, R_PACK, R_VIOLATION,
+from lesample.methods import METHODS, MethodContext, method
+from lesample.methods.bpstream import ObjectParticles
+from lesample.domains.grocery.pomdp import (DONE, R_GOAL, R_PACK, R_VIOLATION,
                                                 PackingModel)
-from lesample_cli.grocery import Action
-from lesample_cli.perception import belief_from_detections
-from lesample_cli.planning import TaskPlanner
-from lesample_cli.runner import EpisodeConfig, run_episode
-from lesample_cli.scene import load_scene
-from lesample_cli.scenegraph import SceneGraph
-from sim.symbolic import SymbolicWorld
-from sim.synthetic import SyntheticDetector
+from lesample.domains.grocery import Action
+from lesample.loop.perception import belief_from_detections
+from lesample.loop.planning import TaskPlanner
+from lesample.loop.runner import EpisodeConfig, run_episode
+from lesample.core.scene import load_scene
+from lesample.core.scenegraph import SceneGraph
+from lesample.sim.symbolic import SymbolicWorld
+from lesample.sim.synthetic import SyntheticDetector
 
 METRICS = ("success", "items_packed", "items_total", "mistakes", "actions", "planning_time",
            "robot_time", "episode_time", "time_per_action", "plan_calls", "decisions")

@@ -6,10 +6,10 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from lesample_cli.scene import load_scene
-from sim import digit
-from sim.motion import CHECK_STEP, birrt, path_states, time_parameterize
-from sim.pybullet_world import PybulletWorld
+from lesample.core.scene import load_scene
+from lesample.sim import digit
+from lesample.sim.motion import CHECK_STEP, birrt, path_states, time_parameterize
+from lesample.sim.pybullet_world import PybulletWorld
 
 
 @pytest.fixture(scope="module")

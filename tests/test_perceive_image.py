@@ -11,18 +11,18 @@ import torch
 from click.testing import CliRunner
 from PIL import Image
 
-from lesample_cli.belief import load_belief
-from lesample_cli.catalogue import default_catalogue
-from lesample_cli.cli import main
-from lesample_cli.detector.frame import sidecar_path
-from lesample_cli.detector.model import ImageDetector
-from lesample_cli.detector.net import SHIPPED_WEIGHTS, CropNet
-from lesample_cli.episode import Episode, PerceptionSettings
-from lesample_cli.errors import FILE_ERROR, FORMAT_ERROR
-from lesample_cli.methods import MethodContext, method
-from lesample_cli.planning import PlannerOptions, TaskPlanner
-from lesample_cli.scene import load_scene
-from sim.static_world import StaticWorld
+from lesample.core.belief import load_belief
+from lesample.core.catalogue import default_catalogue
+from lesample.cli import main
+from lesample.detector.frame import sidecar_path
+from lesample.detector.model import ImageDetector
+from lesample.detector.net import SHIPPED_WEIGHTS, CropNet
+from lesample.loop.episode import Episode, PerceptionSettings
+from lesample.errors import FILE_ERROR, FORMAT_ERROR
+from lesample.methods import MethodContext, method
+from lesample.loop.planning import PlannerOptions, TaskPlanner
+from lesample.core.scene import load_scene
+from lesample.sim.static_world import StaticWorld
 from tests.perception_helpers import CLEAR_SCENE, HIDDEN_SCENE, write_scene
 
 

@@ -7,11 +7,11 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 
-from lesample_cli.grocery import Action
-from lesample_cli.runner import EpisodeConfig, run_episode
-from lesample_cli.scene import Scene, SceneItem, load_scene
-from lesample_cli.scenegraph import BOX, HAND, TABLE
-from sim.pybullet_world import PybulletWorld
+from lesample.domains.grocery import Action
+from lesample.loop.runner import EpisodeConfig, run_episode
+from lesample.core.scene import Scene, SceneItem, load_scene
+from lesample.core.scenegraph import BOX, HAND, TABLE
+from lesample.sim.pybullet_world import PybulletWorld
 
 SPOT = (-0.09, -0.45)  # table frame: beside the tote on the robot's right, in reach
 FAR = (0.22, -0.66)  # the table's far corner: beyond Digit's 0.73 m arm

@@ -22,7 +22,7 @@ def test_ci_runs_the_readmes_test_command():
 def test_the_pipeline_example_runs(tmp_path):
     pipeline = [b for b in blocks() if "lesample perceive" in b][0]
     bindir = Path(sys.executable).parent
-    script = pipeline.replace("lesample ", f"{sys.executable} -m lesample_cli ")
+    script = pipeline.replace("lesample ", f"{sys.executable} -m lesample ")
     done = subprocess.run(["bash", "-c", f"set -e\n{script}"], cwd=tmp_path, capture_output=True,
                           text=True, env={"PATH": f"{bindir}:/usr/bin:/bin"})
     # execute exits 12 when Validate fails on the way: both are the command working
@@ -32,7 +32,7 @@ def test_the_pipeline_example_runs(tmp_path):
 
 def test_the_main_command_runs():
     main = [b for b in blocks() if "lesample loop" in b][0].split("&& lesample ", 1)[1].strip()
-    done = subprocess.run([sys.executable, "-m", "lesample_cli", *main.split()],
+    done = subprocess.run([sys.executable, "-m", "lesample", *main.split()],
                           capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 0, done.stderr
     assert "success" in done.stdout

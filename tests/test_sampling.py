@@ -2,9 +2,9 @@ import math
 
 import numpy as np
 
-from lesample_cli.belief import Belief, ObjectBelief
-from lesample_cli.sampling import argmax, probability, ranked, sample
-from lesample_cli.scenegraph import SceneGraph
+from lesample.core.belief import Belief, ObjectBelief
+from lesample.core.sampling import argmax, probability, ranked, sample
+from lesample.core.scenegraph import SceneGraph
 
 CLASSES = ("a", "b", "c")
 
@@ -49,7 +49,7 @@ def test_ranked_enumerates_joint_hypotheses_by_decreasing_probability():
 def test_most_probable_feasible_respects_the_box_slots():
     from itertools import product
 
-    from lesample_cli.grocery import hypothesis_feasible, most_probable_feasible
+    from lesample.domains.grocery import hypothesis_feasible, most_probable_feasible
 
     classes = ("h1", "h2", "l1")
     heavy = {"h1", "h2"}

@@ -13,19 +13,19 @@ from typing import NoReturn
 
 import click
 
-from lesample_cli import __version__
-from lesample_cli.errors import INTERNAL_ERROR, INTERRUPTED, LesampleError
+from lesample import __version__
+from lesample.errors import INTERNAL_ERROR, INTERRUPTED, LesampleError
 
 SUBCOMMANDS = {
-    "capture": "lesample_cli.cli.capture:capture",
-    "perceive": "lesample_cli.cli.perceive:perceive",
-    "sample": "lesample_cli.cli.sample:sample",
-    "plan": "lesample_cli.cli.plan:plan",
-    "execute": "lesample_cli.cli.execute:execute",
-    "loop": "lesample_cli.cli.loop:loop",
-    "bench": "lesample_cli.cli.bench:bench",
-    "report": "lesample_cli.cli.report:report",
-    "train-detector": "lesample_cli.cli.train_detector:train_detector",
+    "capture": "lesample.cli.capture:capture",
+    "perceive": "lesample.cli.perceive:perceive",
+    "sample": "lesample.cli.sample:sample",
+    "plan": "lesample.cli.plan:plan",
+    "execute": "lesample.cli.execute:execute",
+    "loop": "lesample.cli.loop:loop",
+    "bench": "lesample.cli.bench:bench",
+    "report": "lesample.cli.report:report",
+    "train-detector": "lesample.cli.train_detector:train_detector",
 }
 
 HELP = {

@@ -7,11 +7,11 @@ import time
 
 import click
 
-from lesample_cli.cli.common import EXIT_CODES_EPILOG
-from lesample_cli.entropy import NOISE_MODELS
-from lesample_cli.methods import METHODS
-from lesample_cli.perception import DETECTORS
-from lesample_cli.world import SIMULATORS
+from lesample.cli.common import EXIT_CODES_EPILOG
+from lesample.core.entropy import NOISE_MODELS
+from lesample.methods import METHODS
+from lesample.loop.perception import DETECTORS
+from lesample.loop.world import SIMULATORS
 
 
 def _split(value: str | None, known: list[str] | None = None, name: str = "") -> tuple[str, ...]:
@@ -63,10 +63,11 @@ def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, percept
 
     Example:  lesample bench --noise all --workers 2 -o results/symbolic.jsonl
     """
-    from lesample_cli.experiment import PRESETS, Protocol, ResultsFile, pending
-    from lesample_cli.planning import PlannerOptions
+    from lesample.experiment.protocol import PRESETS, ExperimentProtocol, pending
+    from lesample.experiment.results import ResultsFile
+    from lesample.loop.planning import PlannerOptions
 
-    protocol = Protocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
+    protocol = ExperimentProtocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
                         planner=PlannerOptions(inprocess=fd == "inprocess"),
                         noises=_split(noise, list(NOISE_MODELS), "--noise"),
                         entropies=tuple(float(h) for h in _split(entropies)) or PRESETS[preset],
@@ -101,7 +102,7 @@ def _method_options(options: tuple[str, ...]) -> dict[str, dict]:
 
 
 def _run(protocol, todo, results, workers: int, ray_address: str | None) -> None:
-    from lesample_cli import backends
+    from lesample.experiment import backends
 
     if ray_address:
         stream = backends.run_ray(protocol, todo, ray_address, workers)

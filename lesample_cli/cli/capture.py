@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from lesample_cli.cli.common import EXIT_CODES_EPILOG
+from lesample.cli.common import EXIT_CODES_EPILOG
 
 
 @click.command(epilog=EXIT_CODES_EPILOG)
@@ -21,11 +21,11 @@ def capture(scene_path: str, state_path: str | None, output: str) -> None:
 
     Example:  lesample capture --scene s1 -o s1.png   (writes s1.png and s1.npz)
     """
-    from lesample_cli.catalogue import default_catalogue
-    from lesample_cli.detector.frame import save_frame
-    from lesample_cli.detector.model import capture as render_head
-    from lesample_cli.scene import load_scene
-    from sim.static_world import camera_world
+    from lesample.core.catalogue import default_catalogue
+    from lesample.detector.frame import save_frame
+    from lesample.detector.model import capture as render_head
+    from lesample.core.scene import load_scene
+    from lesample.sim.static_world import camera_world
 
     catalogue = default_catalogue()
     scene = load_scene(state_path or scene_path, catalogue)

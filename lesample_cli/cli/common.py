@@ -10,9 +10,9 @@ from typing import Iterator
 
 import click
 
-from lesample_cli.entropy import NOISE_MODELS
-from lesample_cli.errors import FormatError
-from lesample_cli.fileio import STDIO, read_text
+from lesample.core.entropy import NOISE_MODELS
+from lesample.errors import FormatError
+from lesample.fileio import STDIO, read_text
 
 EXIT_CODES_EPILOG = ("Exit codes: 0 ok; 10 unsolvable; 11 no plan; 12 validation failed; "
                      "13 action failed; 14 goal not reached; 20 time limit; 21 memory limit; "

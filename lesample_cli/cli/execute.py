@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import click
 
-from lesample_cli import errors
-from lesample_cli.catalogue import default_catalogue
-from lesample_cli.cli.common import EXIT_CODES_EPILOG, output_option
-from lesample_cli.errors import FormatError
-from lesample_cli.execution import execute_plan
-from lesample_cli.fileio import display_name, dump_json, read_text, write_text
-from lesample_cli.grocery import Action, read_hypothesis
-from lesample_cli.scene import dump_scene, load_scene
-from lesample_cli.world import SIMULATORS, simulator
-from fd_wrapper import read_plan
+from lesample import errors
+from lesample.core.catalogue import default_catalogue
+from lesample.cli.common import EXIT_CODES_EPILOG, output_option
+from lesample.errors import FormatError
+from lesample.loop.execution import execute_plan
+from lesample.fileio import display_name, dump_json, read_text, write_text
+from lesample.domains.grocery import Action, read_hypothesis
+from lesample.core.scene import dump_scene, load_scene
+from lesample.loop.world import SIMULATORS, simulator
+from lesample.fd_wrapper import read_plan
 
 
 def _actions(plan_path: str, text: str) -> list[Action]:

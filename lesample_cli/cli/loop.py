@@ -5,14 +5,14 @@ from __future__ import annotations
 import click
 from rich.console import Console
 
-from lesample_cli import errors
-from lesample_cli.cli.common import (EXIT_CODES_EPILOG, entropy_option, noise_option,
+from lesample import errors
+from lesample.cli.common import (EXIT_CODES_EPILOG, entropy_option, noise_option,
                                      seed_option)
-from lesample_cli.fileio import dump_json, write_text
-from lesample_cli.methods import METHODS
-from lesample_cli.perception import DETECTORS
-from lesample_cli.planning import PlannerOptions
-from lesample_cli.world import SIMULATORS
+from lesample.fileio import dump_json, write_text
+from lesample.methods import METHODS
+from lesample.loop.perception import DETECTORS
+from lesample.loop.planning import PlannerOptions
+from lesample.loop.world import SIMULATORS
 
 
 @click.command(epilog=EXIT_CODES_EPILOG)
@@ -55,8 +55,8 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
 
     Example:  lesample loop --scene s1 --entropy 0.4 --seed 1 --json-out run.json
     """
-    from lesample_cli.cli.view import LoopView, summary_table
-    from lesample_cli.runner import EpisodeConfig, run_episode
+    from lesample.cli.view import LoopView, summary_table
+    from lesample.loop.runner import EpisodeConfig, run_episode
 
     if perception is None:
         perception = "detector" if sim == "pybullet" else "synthetic"

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import click
 
-from lesample_cli.belief import dump_belief
-from lesample_cli.catalogue import default_catalogue
-from lesample_cli.cli.common import (EXIT_CODES_EPILOG, entropy_option, noise_option,
+from lesample.core.belief import dump_belief
+from lesample.core.catalogue import default_catalogue
+from lesample.cli.common import (EXIT_CODES_EPILOG, entropy_option, noise_option,
                                      output_option, seed_option)
-from lesample_cli.fileio import write_text
-from lesample_cli.perception import belief_from_detections
-from lesample_cli.scene import load_scene
+from lesample.fileio import write_text
+from lesample.loop.perception import belief_from_detections
+from lesample.core.scene import load_scene
 
 
 @click.command(epilog=EXIT_CODES_EPILOG)
@@ -43,11 +43,11 @@ def perceive(image: str | None, scene_path: str | None, weights: str | None, ent
     if weights is not None and image is None:
         raise click.UsageError("--weights applies to IMAGE only")
     if image is not None:
-        from lesample_cli.detector.pipeline import belief_from_image
+        from lesample.detector.pipeline import belief_from_image
 
         write_text(output, dump_belief(belief_from_image(image, entropy, noise, seed, weights)))
         return
-    from sim.synthetic import SyntheticDetector
+    from lesample.sim.synthetic import SyntheticDetector
 
     catalogue = default_catalogue()
     scene = load_scene(scene_path, catalogue)

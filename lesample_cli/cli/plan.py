@@ -7,12 +7,12 @@ import sys
 
 import click
 
-import domains
-import fd_wrapper
-from lesample_cli.cli.common import EXIT_CODES_EPILOG, as_path, output_option
-from lesample_cli.errors import PDDLError
-from lesample_cli.fileio import display_name, read_text, write_text
-from lesample_cli.grocery import HYPOTHESIS_TAG
+from lesample.domains import grocery
+from lesample import fd_wrapper
+from lesample.cli.common import EXIT_CODES_EPILOG, as_path, output_option
+from lesample.errors import PDDLError
+from lesample.fileio import display_name, read_text, write_text
+from lesample.domains.grocery import HYPOTHESIS_TAG
 
 DOMAIN_NAME = re.compile(r"\(\s*:domain\s+([^\s()]+)\s*\)", re.IGNORECASE)
 
@@ -26,7 +26,7 @@ def _check_domain(problem_text: str, problem: str, domain: str | None) -> str:
     if match and match.group(1).lower() != "grocery":
         raise PDDLError(f"problem is for domain {match.group(1)!r}: pass its file with --domain",
                         source=display_name(problem))
-    return str(domains.path("grocery.pddl"))
+    return str(grocery.DOMAIN_PDDL)
 
 
 @click.command(epilog=EXIT_CODES_EPILOG)

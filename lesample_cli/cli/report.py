@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from lesample_cli.cli.common import EXIT_CODES_EPILOG
+from lesample.cli.common import EXIT_CODES_EPILOG
 
 
 @click.command(epilog=EXIT_CODES_EPILOG)
@@ -22,11 +22,11 @@ def report(results: str, output: str, command: str | None, no_figures: bool) -> 
 
     Example:  lesample report results/symbolic.jsonl -o results/report
     """
-    from lesample_cli.errors import FormatError
-    from lesample_cli.experiment import ResultsFile
-    from lesample_cli.fileio import write_text
-    from lesample_cli.report_doc import document
-    from lesample_cli.reporting import rows
+    from lesample.errors import FormatError
+    from lesample.experiment.results import ResultsFile
+    from lesample.fileio import write_text
+    from lesample.report.document import document
+    from lesample.report.tables import rows
 
     records = ResultsFile(results).load()
     if not rows(records):
@@ -34,7 +34,7 @@ def report(results: str, output: str, command: str | None, no_figures: bool) -> 
     out = Path(output)
     figures = []
     if not no_figures:
-        from lesample_cli.figures import write_figures
+        from lesample.report.figures import write_figures
         figures = write_figures(rows(records), out)
     out.mkdir(parents=True, exist_ok=True)
     write_text(out / "report.md", document(records, results, figures, command))

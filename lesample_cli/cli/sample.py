@@ -5,13 +5,13 @@ from __future__ import annotations
 import click
 import numpy as np
 
-from lesample_cli.belief import load_belief
-from lesample_cli.catalogue import default_catalogue
-from lesample_cli.cli.common import EXIT_CODES_EPILOG, output_option, seed_option
-from lesample_cli.errors import NoPlanError
-from lesample_cli.fileio import display_name, write_text
-from lesample_cli.grocery import hypothesis_feasible, problem_pddl
-from lesample_cli.sampling import ranked, sample as draw
+from lesample.core.belief import load_belief
+from lesample.core.catalogue import default_catalogue
+from lesample.cli.common import EXIT_CODES_EPILOG, output_option, seed_option
+from lesample.errors import NoPlanError
+from lesample.fileio import display_name, write_text
+from lesample.domains.grocery import hypothesis_feasible, problem_pddl
+from lesample.core.sampling import ranked, sample as draw
 
 MAX_DRAWS = 1000
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from lesample_cli.cli.common import EXIT_CODES_EPILOG
+from lesample.cli.common import EXIT_CODES_EPILOG
 
 
 @click.command("train-detector", epilog=EXIT_CODES_EPILOG)
@@ -12,7 +12,7 @@ from lesample_cli.cli.common import EXIT_CODES_EPILOG
               help="Seed of the renders, the initialisation and the batches.")
 @click.option("-o", "--output", default="weights.pt", show_default=True,
               help="Where to write the weights (the shipped ones: "
-                   "lesample_cli/detector/weights.pt).")
+                   "lesample_cli/detector/weights.pt, installed as lesample/detector/weights.pt).")
 @click.option("--scenes", type=click.IntRange(10), default=None,
               help="Training scenes to render (default: as the shipped weights).")
 @click.option("--epochs", type=click.IntRange(1), default=None,
@@ -30,7 +30,7 @@ def train_detector(seed: int, output: str, scenes: int | None, epochs: int | Non
     """
     from dataclasses import replace
 
-    from lesample_cli.detector.train import TrainConfig, train
+    from lesample.detector.train import TrainConfig, train
 
     cfg = TrainConfig(seed=seed, workers=workers)
     if scenes is not None:

@@ -9,7 +9,7 @@ from rich.console import Console, Group
 from rich.live import Live
 from rich.table import Table
 
-from lesample_cli.belief import Belief
+from lesample.core.belief import Belief
 
 
 def belief_table(belief: Belief, hypothesis: dict[str, str] | None = None) -> Table:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim import layout
+from lesample.sim import layout
 
 NEAR, FAR = 0.05, 5.0
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lesample_cli.detector.camera import Frame
+from lesample.detector.camera import Frame
 
 CROP = 32  # pixels per side of the network's input
 PAD = 0.15  # the square patch extends this fraction beyond the mask's bounding box

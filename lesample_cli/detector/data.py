@@ -15,10 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.detector import camera
-from lesample_cli.detector.crops import N_FEATURES, CROP, crops
-from sim import layout
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.detector import camera
+from lesample.detector.crops import N_FEATURES, CROP, crops
+from lesample.sim import layout
 
 SPLITS = {"train": 1, "val": 2, "test": 3}
 COPIES = 2  # bodies per class in the pool, so a scene may hold two items of a class
@@ -47,8 +47,8 @@ class ClutterStage:
 
     def __init__(self, catalogue: Catalogue | None = None):
         import pybullet as p
-        from sim.bodies import create_item
-        from sim.static_world import build_fixtures
+        from lesample.sim.bodies import create_item
+        from lesample.sim.static_world import build_fixtures
 
         self.p = p
         self.catalogue = catalogue or default_catalogue()

@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from lesample_cli.detector.camera import Frame
-from lesample_cli.errors import FileError, FormatError
+from lesample.detector.camera import Frame
+from lesample.errors import FileError, FormatError
 
 FORMAT = "lesample-frame"
 VERSION = 1

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lesample_cli.detector.camera import Frame, world_points
-from sim import layout
+from lesample.detector.camera import Frame, world_points
+from lesample.sim import layout
 
 LOW_PCT, TOP_PCT = 2.0, 98.0  # robust lowest / highest seen point
 STACK_BELOW = 0.035  # a support's top lies at most this far below the object's bottom ...

@@ -13,13 +13,13 @@ from typing import Any
 
 import numpy as np
 
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.detector import camera, geometry
-from lesample_cli.detector.camera import Frame
-from lesample_cli.detector.crops import crops
-from lesample_cli.detector.net import load_classifier
-from lesample_cli.errors import FormatError
-from lesample_cli.perception import Detection
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.detector import camera, geometry
+from lesample.detector.camera import Frame
+from lesample.detector.crops import crops
+from lesample.detector.net import load_classifier
+from lesample.errors import FormatError
+from lesample.loop.perception import Detection
 
 
 def capture(world: Any, size: tuple[int, int] | None = None) -> Frame:

@@ -16,8 +16,8 @@ import numpy as np
 import torch
 from torch import nn
 
-from lesample_cli.detector.crops import CROP, N_FEATURES
-from lesample_cli.errors import FileError, FormatError
+from lesample.detector.crops import CROP, N_FEATURES
+from lesample.errors import FileError, FormatError
 
 SHIPPED_WEIGHTS = Path(__file__).with_name("weights.pt")
 FORMAT = "lesample-detector"

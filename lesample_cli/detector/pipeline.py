@@ -7,12 +7,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lesample_cli.belief import Belief
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.detector.frame import load_frame, sidecar_path
-from lesample_cli.detector.model import ImageDetector
-from lesample_cli.errors import FormatError
-from lesample_cli.perception import belief_from_detections
+from lesample.core.belief import Belief
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.detector.frame import load_frame, sidecar_path
+from lesample.detector.model import ImageDetector
+from lesample.errors import FormatError
+from lesample.loop.perception import belief_from_detections
 
 MIN_SIDE = 64  # pixels: a smaller image cannot show the table
 

@@ -18,9 +18,9 @@ import numpy as np
 import torch
 from torch import nn
 
-from lesample_cli.catalogue import default_catalogue
-from lesample_cli.detector import data
-from lesample_cli.detector.net import Classifier, CropNet, to_tensors
+from lesample.core.catalogue import default_catalogue
+from lesample.detector import data
+from lesample.detector.net import Classifier, CropNet, to_tensors
 
 CHUNK = 100  # scenes per rendering job
 THREADS = 2

@@ -10,15 +10,15 @@ from __future__ import annotations
 
 from typing import Callable
 
-from lesample_cli.methods.base import Decision, Method, MethodContext
-from lesample_cli.registry import load
+from lesample.methods.base import Decision, Method, MethodContext
+from lesample.registry import load
 
 METHODS: dict[str, str] = {
-    "lesample": "lesample_cli.methods.lesample:LESample",
-    "ffreplan": "lesample_cli.methods.ffreplan:FFReplan",
-    "bpstream": "lesample_cli.methods.bpstream:BPStream",
-    "pomcp-er": "lesample_cli.methods.pomcp_er:POMCPER",
-    "despot": "lesample_cli.methods.despot:DESPOT",
+    "lesample": "lesample.methods.lesample:LESample",
+    "ffreplan": "lesample.methods.ffreplan:FFReplan",
+    "bpstream": "lesample.methods.bpstream:BPStream",
+    "pomcp-er": "lesample.methods.pomcp_er:POMCPER",
+    "despot": "lesample.methods.despot:DESPOT",
 }
 
 

@@ -8,12 +8,12 @@ from typing import Any, Iterable, Protocol
 
 import numpy as np
 
-from lesample_cli.belief import Belief
-from lesample_cli.catalogue import Catalogue
-from lesample_cli.errors import NoPlanError, UnsolvableError
-from lesample_cli.grocery import Action, hypothesis_feasible
-from lesample_cli.planning import TaskPlanner
-from lesample_cli.world import Observation
+from lesample.core.belief import Belief
+from lesample.core.catalogue import Catalogue
+from lesample.errors import NoPlanError, UnsolvableError
+from lesample.domains.grocery import Action, hypothesis_feasible
+from lesample.loop.planning import TaskPlanner
+from lesample.loop.world import Observation
 
 
 @dataclass

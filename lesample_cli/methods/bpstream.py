@@ -15,11 +15,11 @@ import itertools
 
 import numpy as np
 
-from lesample_cli.belief import Belief
-from lesample_cli.grocery import Action
-from lesample_cli.methods.base import Decision, MethodContext, plan_first_solvable
-from lesample_cli.sampling import Hypothesis, ranked
-from lesample_cli.world import Observation
+from lesample.core.belief import Belief
+from lesample.domains.grocery import Action
+from lesample.methods.base import Decision, MethodContext, plan_first_solvable
+from lesample.core.sampling import Hypothesis, ranked
+from lesample.loop.world import Observation
 
 DEFAULTS = {"particles": 8, "draws": 200}
 

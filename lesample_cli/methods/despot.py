@@ -28,12 +28,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lesample_cli.belief import Belief
-from lesample_cli.grocery import Action
-from lesample_cli.methods.base import Decision, MethodContext
-from lesample_cli.methods.packing_pomdp import PackingModel, PackingState
-from lesample_cli.methods.particles import ParticleSet
-from lesample_cli.world import Observation
+from lesample.core.belief import Belief
+from lesample.domains.grocery import Action
+from lesample.methods.base import Decision, MethodContext
+from lesample.domains.grocery.pomdp import PackingModel, PackingState
+from lesample.methods.particles import ParticleSet
+from lesample.loop.world import Observation
 
 DEFAULTS = {"scenarios": 3, "iterations": 10, "depth": 10, "discount": 1.0,
             "regularisation": 0.1, "xi": 0.95, "time_limit": 60.0, "preferred": True}

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import itertools
 
-from lesample_cli.belief import Belief, class_probs
-from lesample_cli.grocery import Action, most_probable_feasible
-from lesample_cli.methods.base import Decision, MethodContext, plan_first_solvable
-from lesample_cli.sampling import ranked, sample
-from lesample_cli.world import Observation
+from lesample.core.belief import Belief, class_probs
+from lesample.domains.grocery import Action, most_probable_feasible
+from lesample.methods.base import Decision, MethodContext, plan_first_solvable
+from lesample.core.sampling import ranked, sample
+from lesample.loop.world import Observation
 
 MAX_DRAWS = 200  # weighted draws before falling back to the most probable solvable hypotheses
 

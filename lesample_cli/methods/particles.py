@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from lesample_cli.belief import Belief
-from lesample_cli.sampling import Hypothesis, sample
+from lesample.core.belief import Belief
+from lesample.core.sampling import Hypothesis, sample
 
 
 class ParticleSet:

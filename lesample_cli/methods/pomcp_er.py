@@ -14,12 +14,12 @@ import time
 
 import pomdp_py
 
-from lesample_cli.belief import Belief
-from lesample_cli.grocery import Action
-from lesample_cli.methods.base import Decision, MethodContext
-from lesample_cli.methods.packing_pomdp import R_GOAL, R_PACK, PackingModel, PackingState
-from lesample_cli.methods.particles import ParticleSet
-from lesample_cli.world import Observation
+from lesample.core.belief import Belief
+from lesample.domains.grocery import Action
+from lesample.methods.base import Decision, MethodContext
+from lesample.domains.grocery.pomdp import R_GOAL, R_PACK, PackingModel, PackingState
+from lesample.methods.particles import ParticleSet
+from lesample.loop.world import Observation
 
 DEFAULTS = {"iterations": 10, "depth": 10, "particles": 10, "discount": 1.0,
             "exploration": R_GOAL + R_PACK, "time_limit": 60.0, "preferred": True}

@@ -11,7 +11,7 @@ import statistics
 from dataclasses import dataclass
 from typing import Any, Iterable
 
-from lesample_cli.experiment import PAPER_METHODS, PRESETS
+from lesample.experiment.protocol import PAPER_METHODS, PRESETS
 
 # Table I of the paper (H in 0.3-0.5): total time (s), time per action (s), items packed.
 # DESPOT and POMCP-ER timed out; the paper sets their total time to 900 s (its "**").

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lesample_cli.reporting import LABELS, Row, select, stat
+from lesample.report.tables import LABELS, Row, select, stat
 
 
 @dataclass(frozen=True)
@@ -137,10 +137,10 @@ def top_class_errors(records: list[dict]) -> dict[tuple[str, float], tuple[float
     This rebuilds each task's first belief as the episode did and compares it with the scene's
     true classes: an analysis of the noise models, never seen by a method.
     """
-    from lesample_cli.catalogue import default_catalogue
-    from lesample_cli.perception import belief_from_detections, detector
-    from lesample_cli.scene import load_scene
-    from lesample_cli.world import simulator
+    from lesample.core.catalogue import default_catalogue
+    from lesample.loop.perception import belief_from_detections, detector
+    from lesample.core.scene import load_scene
+    from lesample.loop.world import simulator
 
     catalogue = default_catalogue()
     tasks = {(r["scene"], float(r["entropy"]), r["noise"], int(r["seed"]),

@@ -14,11 +14,11 @@ from typing import Any, Callable, Protocol, Sequence
 
 import numpy as np
 
-from lesample_cli.belief import Belief, ObjectBelief
-from lesample_cli.catalogue import Catalogue
-from lesample_cli.entropy import inject
-from lesample_cli.scenegraph import BOX, SceneGraph
-from lesample_cli.registry import load
+from lesample.core.belief import Belief, ObjectBelief
+from lesample.core.catalogue import Catalogue
+from lesample.core.entropy import inject
+from lesample.core.scenegraph import BOX, SceneGraph
+from lesample.registry import load
 
 
 @dataclass(frozen=True)
@@ -37,8 +37,8 @@ class Detector(Protocol):
 
 
 DETECTORS: dict[str, str] = {
-    "synthetic": "sim.synthetic:SyntheticDetector",
-    "detector": "lesample_cli.detector.model:ImageDetector",
+    "synthetic": "lesample.sim.synthetic:SyntheticDetector",
+    "detector": "lesample.detector.model:ImageDetector",
 }
 
 

@@ -7,15 +7,15 @@ from typing import Any
 
 import numpy as np
 
-import lesample_cli
-from lesample_cli.catalogue import default_catalogue
-from lesample_cli.episode import Episode, Event, PerceptionSettings
-from lesample_cli.methods import MethodContext, method
-from lesample_cli.perception import detector
-from lesample_cli.planning import PlannerOptions, TaskPlanner
-from lesample_cli.scene import load_scene, resolve
-from lesample_cli.versions import versions
-from lesample_cli.world import simulator
+import lesample
+from lesample.core.catalogue import default_catalogue
+from lesample.loop.episode import Episode, Event, PerceptionSettings
+from lesample.methods import MethodContext, method
+from lesample.loop.perception import detector
+from lesample.loop.planning import PlannerOptions, TaskPlanner
+from lesample.core.scene import load_scene, resolve
+from lesample.versions import versions
+from lesample.loop.world import simulator
 
 RECORD_FORMAT = "lesample-run"
 
@@ -59,7 +59,7 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> dict[st
     finally:
         planner.close()
         world.close()
-    return {"format": RECORD_FORMAT, "version": 1, "lesample": lesample_cli.__version__,
+    return {"format": RECORD_FORMAT, "version": 1, "lesample": lesample.__version__,
             "scene": scene.name, "scene_path": resolve(config.scene), "method": config.method,
             "entropy": config.entropy, "noise": config.noise, "seed": config.seed,
             "sim": config.sim, "perception": config.perception,

@@ -1,25 +1,18 @@
-"""The paper's experiment (Section VIII) as a list of episodes, and a results file that
-survives interruption.
+"""The paper's experiment (Section VIII) as a list of episodes.
 
 Each episode is keyed by (method, scene, entropy, noise, run, seed). Its seed depends on
 everything but the method, so every method meets the same beliefs (common random numbers).
-Finished episodes are appended to a JSON-lines file one line at a time, flushed and synced;
-a rerun reads the file back, drops a torn last line, and runs only what is missing.
 """
 
 from __future__ import annotations
 
-import json
-import os
 import zlib
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Iterable
 
-from lesample_cli.errors import FileError, FormatError
-from lesample_cli.planning import PlannerOptions
-from lesample_cli.runner import EpisodeConfig
-from lesample_cli.scene import SHIPPED
+from lesample.loop.planning import PlannerOptions
+from lesample.loop.runner import EpisodeConfig
+from lesample.core.scene import SHIPPED
 
 PAPER_METHODS = ("lesample", "ffreplan", "bpstream", "despot", "pomcp-er")
 PRESETS = {"table1": (0.3, 0.4, 0.5),  # Table I, Figs. 5-7: "H values between 0.3 and 0.5"
@@ -42,7 +35,7 @@ class EpisodeSpec:
 
 
 @dataclass
-class Protocol:
+class ExperimentProtocol:
     methods: tuple[str, ...] = PAPER_METHODS
     scenes: tuple[str, ...] = SHIPPED
     entropies: tuple[float, ...] = PRESETS["sweep"]
@@ -80,10 +73,10 @@ def task_seed(scene: str, entropy: float, noise: str, run: int) -> int:
     return zlib.crc32(f"{scene}|{entropy:g}|{noise}|{run}".encode()) & 0x7FFFFFFF
 
 
-def run_spec(protocol: Protocol, spec: EpisodeSpec) -> dict[str, Any]:
+def run_spec(protocol: ExperimentProtocol, spec: EpisodeSpec) -> dict[str, Any]:
     """Run one episode and return its record with the bench key; an error becomes a record
     too (so a rerun does not repeat it), with ``error`` set and no result."""
-    from lesample_cli.runner import run_episode
+    from lesample.loop.runner import run_episode
 
     config = protocol.config(spec)
     try:
@@ -97,52 +90,6 @@ def run_spec(protocol: Protocol, spec: EpisodeSpec) -> dict[str, Any]:
     return record
 
 
-class ResultsFile:
-    """An append-only JSON-lines file of episode records."""
-
-    def __init__(self, path: str | os.PathLike):
-        self.path = Path(path)
-
-    def load(self, repair: bool = False) -> list[dict[str, Any]]:
-        """The records so far. A torn last line (an interrupted write) is ignored, and with
-        ``repair`` (only the writer may) cut off the file, so the next append starts clean."""
-        if not self.path.exists():
-            return []
-        try:
-            data = self.path.read_bytes()
-        except OSError as err:
-            raise FileError(f"cannot read: {err.strerror}", source=str(self.path)) from None
-        end = data.rfind(b"\n") + 1
-        if repair and end < len(data):
-            with open(self.path, "r+b") as handle:
-                handle.truncate(end)
-        records = []
-        for number, line in enumerate(data[:end].decode().splitlines(), 1):
-            if not line.strip():
-                continue
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError as err:
-                raise FormatError(f"line {number}: not JSON ({err.msg})",
-                                  source=str(self.path)) from None
-            if not isinstance(record, dict) or "key" not in record:
-                raise FormatError(f"line {number}: not a bench record (no 'key')",
-                                  source=str(self.path))
-            records.append(record)
-        return records
-
-    def done(self) -> set[str]:
-        """The keys already run; repairs a torn last line."""
-        return {r["key"] for r in self.load(repair=True)}
-
-    def append(self, record: dict[str, Any]) -> None:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        with open(self.path, "a") as handle:
-            handle.write(json.dumps(record, sort_keys=True) + "\n")
-            handle.flush()
-            os.fsync(handle.fileno())
-
-
-def pending(protocol: Protocol, done: Iterable[str]) -> list[EpisodeSpec]:
+def pending(protocol: ExperimentProtocol, done: Iterable[str]) -> list[EpisodeSpec]:
     finished = set(done)
     return [s for s in protocol.episodes() if s.key not in finished]

@@ -6,8 +6,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from lesample_cli.grocery import Action
-from lesample_cli.world import Executor, Observation
+from lesample.domains.grocery import Action
+from lesample.loop.world import Executor, Observation
 
 FORMAT = "lesample-observation"
 

@@ -10,11 +10,11 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import domains
-import fd_wrapper
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.grocery import Action, problem_pddl
-from lesample_cli.scenegraph import SceneGraph
+from lesample.domains import grocery
+from lesample import fd_wrapper
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.domains.grocery import Action, problem_pddl
+from lesample.core.scenegraph import SceneGraph
 
 
 @dataclass
@@ -36,7 +36,7 @@ class TaskPlanner:
 
     def __post_init__(self) -> None:
         self._scratch = tempfile.TemporaryDirectory(prefix="lesample-plan-")
-        self.domain = self.options.domain or str(domains.path("grocery.pddl"))
+        self.domain = self.options.domain or str(grocery.DOMAIN_PDDL)
 
     def problem(self, graph: SceneGraph, hypothesis: dict[str, str]) -> str:
         return problem_pddl(graph, hypothesis, self.catalogue.heavy_classes)

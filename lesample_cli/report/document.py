@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from lesample_cli import claims as claims_mod
-from lesample_cli.reporting import (cost_table, entropies, noises, ordered_methods, rows,
+from lesample.report import claims as claims_mod
+from lesample.report.tables import (cost_table, entropies, noises, ordered_methods, rows,
                                     sweep_table, table1)
 
 NOTE = """\

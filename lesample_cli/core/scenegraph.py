@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping
 
-from lesample_cli.errors import FormatError
+from lesample.errors import FormatError
 
 TABLE = "table"
 HAND = "hand"

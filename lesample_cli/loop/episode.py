@@ -14,15 +14,15 @@ import time
 from dataclasses import asdict, dataclass, field
 from typing import Any, Callable
 
-from lesample_cli.belief import Belief
-from lesample_cli.catalogue import Catalogue
-from lesample_cli.errors import LesampleError
-from lesample_cli.execution import validate
-from lesample_cli.grocery import goal_reached
-from lesample_cli.methods import Method
-from lesample_cli.perception import Detector, belief_from_detections
-from lesample_cli.scenegraph import TABLE, SceneGraph
-from lesample_cli.world import Executor, Observation
+from lesample.core.belief import Belief
+from lesample.core.catalogue import Catalogue
+from lesample.errors import LesampleError
+from lesample.loop.execution import validate
+from lesample.domains.grocery import goal_reached
+from lesample.methods import Method
+from lesample.loop.perception import Detector, belief_from_detections
+from lesample.core.scenegraph import TABLE, SceneGraph
+from lesample.loop.world import Executor, Observation
 
 Event = Callable[[str, dict[str, Any]], None]
 

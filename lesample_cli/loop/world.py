@@ -15,10 +15,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
-from lesample_cli.grocery import Action
-from lesample_cli.scene import Scene
-from lesample_cli.scenegraph import SceneGraph
-from lesample_cli.registry import load
+from lesample.domains.grocery import Action
+from lesample.core.scene import Scene
+from lesample.core.scenegraph import SceneGraph
+from lesample.registry import load
 
 
 @dataclass(frozen=True)
@@ -58,8 +58,8 @@ class Executor(Protocol):
 
 # name -> "module:factory"; a factory takes (scene, **options) and returns an Executor.
 SIMULATORS: dict[str, str] = {
-    "symbolic": "sim.symbolic:SymbolicWorld",
-    "pybullet": "sim.pybullet_world:PybulletWorld",
+    "symbolic": "lesample.sim.symbolic:SymbolicWorld",
+    "pybullet": "lesample.sim.pybullet_world:PybulletWorld",
 }
 
 

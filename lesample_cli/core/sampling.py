@@ -14,7 +14,7 @@ from typing import Iterator
 
 import numpy as np
 
-from lesample_cli.belief import Belief
+from lesample.core.belief import Belief
 
 Hypothesis = dict[str, str]
 

@@ -24,12 +24,12 @@ import os
 from dataclasses import dataclass, field
 from typing import Any
 
-import problems
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.errors import FormatError
-from lesample_cli.fileio import display_name, load_yaml
-from lesample_cli.grocery import NAME
-from lesample_cli.scenegraph import BOX, TABLE, SceneGraph
+from lesample import problems
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.errors import FormatError
+from lesample.fileio import display_name, load_yaml
+from lesample.domains.grocery import NAME
+from lesample.core.scenegraph import BOX, TABLE, SceneGraph
 
 FORMAT = "lesample-scene"
 VERSION = 1

@@ -10,9 +10,9 @@ import functools
 import os
 from dataclasses import dataclass
 
-import domains
-from lesample_cli.errors import FormatError
-from lesample_cli.fileio import load_yaml
+from lesample.domains import grocery
+from lesample.errors import FormatError
+from lesample.fileio import load_yaml
 
 SHAPES = ("box", "cylinder")
 
@@ -86,7 +86,7 @@ def _parse_class(entry: dict, threshold: float, source: str) -> ItemClass:
 
 def load_catalogue(path: str | os.PathLike | None = None) -> Catalogue:
     """Read a catalogue file; the shipped one when ``path`` is None."""
-    source = str(path or domains.path("catalogue.yaml"))
+    source = str(path or grocery.CATALOGUE_YAML)
     data = load_yaml(source)
     if not isinstance(data, dict) or data.get("format") != "lesample-catalogue":
         raise FormatError("not a lesample catalogue (format: lesample-catalogue)", source=source)

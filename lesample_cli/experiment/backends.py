@@ -10,18 +10,18 @@ import multiprocessing
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any, Iterator
 
-from lesample_cli.errors import MissingDependency
-from lesample_cli.experiment import EpisodeSpec, Protocol, run_spec
+from lesample.errors import MissingDependency
+from lesample.experiment.protocol import EpisodeSpec, ExperimentProtocol, run_spec
 
 Record = dict[str, Any]
 
 
-def run_serial(protocol: Protocol, specs: list[EpisodeSpec]) -> Iterator[Record]:
+def run_serial(protocol: ExperimentProtocol, specs: list[EpisodeSpec]) -> Iterator[Record]:
     for spec in specs:
         yield run_spec(protocol, spec)
 
 
-def run_processes(protocol: Protocol, specs: list[EpisodeSpec], workers: int) -> Iterator[Record]:
+def run_processes(protocol: ExperimentProtocol, specs: list[EpisodeSpec], workers: int) -> Iterator[Record]:
     """``workers`` spawned processes; at most two episodes per worker are queued, so an
     interrupt loses little work in flight."""
     context = multiprocessing.get_context("spawn")
@@ -40,7 +40,7 @@ def run_processes(protocol: Protocol, specs: list[EpisodeSpec], workers: int) ->
                 future.cancel()
 
 
-def run_ray(protocol: Protocol, specs: list[EpisodeSpec], address: str,
+def run_ray(protocol: ExperimentProtocol, specs: list[EpisodeSpec], address: str,
             workers: int | None = None) -> Iterator[Record]:
     """Episodes as Ray tasks (``address`` 'local' starts a local instance)."""
     try:

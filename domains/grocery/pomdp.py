@@ -22,8 +22,8 @@ from typing import AbstractSet, Mapping
 
 import numpy as np
 
-from lesample_cli.grocery import Action, apply, arrangement_errors, slot_name, violation
-from lesample_cli.scenegraph import BOX, TABLE, SceneGraph
+from lesample.domains.grocery import Action, apply, arrangement_errors, slot_name, violation
+from lesample.core.scenegraph import BOX, TABLE, SceneGraph
 
 R_PACK, R_GOAL, R_VIOLATION = 10.0, 100.0, -10.0
 DONE = Action("done", ())  # the only action once everything is packed (absorbing, reward 0)

@@ -25,11 +25,11 @@ from typing import Any
 
 import numpy as np
 
-from lesample_cli.catalogue import Catalogue, default_catalogue
-from lesample_cli.entropy import belief_entropy, object_entropies
-from lesample_cli.errors import FormatError
-from lesample_cli.fileio import display_name, dump_json, load_json
-from lesample_cli.scenegraph import BOX, SceneGraph
+from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.core.entropy import belief_entropy, object_entropies
+from lesample.errors import FormatError
+from lesample.fileio import display_name, dump_json, load_json
+from lesample.core.scenegraph import BOX, SceneGraph
 
 FORMAT = "lesample-belief"
 VERSION = 1

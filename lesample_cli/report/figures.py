@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lesample_cli.reporting import (LABELS, Row, entropies, noises, ordered_methods, select,
+from lesample.report.tables import (LABELS, Row, entropies, noises, ordered_methods, select,
                                     stat)
 
 
