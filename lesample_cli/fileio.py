@@ -7,7 +7,7 @@ import os
 import sys
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 import yaml
 
@@ -55,6 +55,16 @@ def write_text(path: str | os.PathLike, text: str) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def check_header(data: Any, fmt: str, version: int, source: str, what: str) -> None:
+    """The one check of a versioned file's header: its ``format`` names it and its ``version``
+    is the one this lesample reads. ``what`` names the kind of file in the error."""
+    if not isinstance(data, Mapping) or data.get("format") != fmt:
+        raise FormatError(f"not a {what} (expected format {fmt!r})", source=source)
+    if data.get("version") != version:
+        raise FormatError(f"{what} version {data.get('version')!r}, this lesample reads "
+                          f"version {version}", source=source)
 
 
 def load_yaml(path: str | os.PathLike, text: str | None = None) -> Any:

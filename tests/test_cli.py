@@ -10,6 +10,8 @@ import time
 import pytest
 
 from lesample import errors
+from lesample.core.scene import load_scene
+from lesample.domains.grocery import Action, read_hypothesis
 from tests.conftest import DATA, ROOT, run_cli
 
 
@@ -34,20 +36,26 @@ def test_help_lists_the_subcommands_with_examples():
 
 def test_the_stages_compose_in_a_shell_pipeline(tmp_path):
     plan = tmp_path / "plan.txt"
-    pipeline = (f"{sys.executable} -m lesample perceive --scene s1 --entropy 0.4 -o - | "
+    pipeline = (f"{sys.executable} -m lesample perceive --scene s1 --entropy 0.6 -o - | "
                 f"{sys.executable} -m lesample sample - --seed 2 -o - | "
                 f"{sys.executable} -m lesample plan - -o {plan}")
     done = subprocess.run(pipeline, shell=True, capture_output=True, text=True, cwd=tmp_path)
     assert done.returncode == 0, done.stderr
-    steps = [ln for ln in plan.read_text().splitlines() if ln.startswith("(")]
+    text = plan.read_text()
+    steps = [Action.parse(ln) for ln in text.splitlines() if ln.startswith("(")]
     assert len(steps) >= 16
-    result = run_cli("execute", plan, "--state", "s1", "-o", tmp_path / "obs.json",
-                     "--state-out", tmp_path / "next.yaml")
+    # what execute must find: the first pick of an object the hypothesis got wrong
+    truth, hypothesis = load_scene("s1").classes, read_hypothesis(text)
+    wrong = [k for k, a in enumerate(steps) if a.is_pick and hypothesis[a.obj] != truth[a.obj]]
+    result = run_cli("execute", plan, "--state", "s1", "--sim", "symbolic",
+                     "-o", tmp_path / "obs.json", "--state-out", tmp_path / "next.yaml")
     observation = json.loads((tmp_path / "obs.json").read_text())
-    assert result.returncode in (errors.SUCCESS, errors.VALIDATION_FAILED)
-    assert observation["valid"] == (result.returncode == errors.SUCCESS)
-    again = run_cli("execute", plan, "--state", tmp_path / "next.yaml", "-o", "-")
-    assert again.returncode in (errors.SUCCESS, errors.VALIDATION_FAILED, errors.ACTION_FAILED)
+    assert result.returncode == (errors.VALIDATION_FAILED if wrong else errors.SUCCESS)
+    assert observation["valid"] == (not wrong)
+    assert len(observation["executed"]) == (wrong[0] + 1 if wrong else len(steps))
+    assert len(observation["remaining"]) == len(steps) - len(observation["executed"])
+    assert load_scene(str(tmp_path / "next.yaml")).graph.held == (steps[wrong[0]].obj
+                                                                   if wrong else None)
 
 
 def test_execute_stops_at_the_first_failed_validate(tmp_path):
@@ -66,6 +74,7 @@ def test_execute_stops_at_the_first_failed_validate(tmp_path):
     assert observation["observation"]["picked_class"] == "potted_meat_can"
 
 
+@pytest.mark.slow
 def test_loop_writes_its_record(tmp_path):
     out = tmp_path / "run.json"
     result = run_cli("loop", "--scene", "s2", "--entropy", "0.4", "--seed", "1", "--json-out", out)

@@ -118,6 +118,7 @@ def _state(classifier) -> list[torch.Tensor]:
     return [t.clone() for t in classifier.net.state_dict().values()]
 
 
+@pytest.mark.slow
 def test_training_is_reproducible_from_its_seed():
     cfg = TrainConfig(seed=5, train_scenes=8, val_scenes=4, epochs=1, batch=16, workers=1)
     first, second = train(cfg, log=lambda _: None), train(cfg, log=lambda _: None)

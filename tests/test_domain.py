@@ -87,9 +87,8 @@ def test_every_plan_for_sampled_hypotheses_replays_to_the_goal(tmp_path, name, c
     for _ in range(6):
         hyp = sample(belief, rng)
         heavy = {o: c in catalogue.heavy_classes for o, c in hyp.items()}
-        if not feasible(scene.graph, heavy):  # proving these unsolvable exhausts the space
-            assert sum(heavy.values()) > scene.box_slots or not any(heavy.values())
-            continue
+        if not feasible(scene.graph, heavy):  # proving these unsolvable exhausts the space;
+            continue  # feasible() itself is checked against the planner below
         plan = solve(tmp_path, problem_pddl(scene.graph, hyp, catalogue.heavy_classes))
         graph = scene.graph
         for action in plan:
@@ -107,3 +106,33 @@ def test_the_world_grasps_an_object_whose_support_was_misperceived():
     assert violation(graph, believed_pick, {"o1": True, "o2": False}) is None
     after = apply(graph, believed_pick)
     assert after.held == "o2" and after.is_clear("o1")
+
+
+@pytest.mark.parametrize("graph, exact", [
+    (SceneGraph({"a": "table", "b": "table", "c": "table"}, {}, 2), True),
+    (SceneGraph({"a": "table", "b": "a", "c": "b"}, {}, 1), True),
+    (SceneGraph({"a": "box", "b": "table", "c": "hand"}, {"a": 1}, 2), True),
+    (SceneGraph({"a": "box", "b": "a", "c": "table"}, {"a": 1}, 1), False),
+], ids=["flat", "tower", "one-packed", "packed-stack"])
+def test_feasible_agrees_with_the_planner(tmp_path, graph, exact):
+    """Every weight assignment of a small scene: where feasible() says solvable, Fast Downward,
+    searching exhaustively, finds a plan; and it finds none where feasible() says no, except
+    when a hypothesis puts a heavy item already packed on top of another (the goal, "every
+    item packed", holds for it as it is; feasible() still wants it a floor slot)."""
+    objs = sorted(graph.objects)
+    for bits in range(2 ** len(objs)):
+        heavy = {o: bool(bits >> k & 1) for k, o in enumerate(objs)}
+        hyp = {o: "sugar_box" if heavy[o] else "gelatin_box" for o in objs}
+        path = tmp_path / f"p{bits}.pddl"
+        path.write_text(problem_pddl(graph, hyp, HEAVY))
+        try:
+            fd_wrapper.plan_inprocess(DOMAIN, path, search="astar(blind())")
+            solvable = True
+        except UnsolvableError:
+            solvable = False
+        heavy_on_top = any(heavy[o] and graph.is_packed(o) and graph.support[o] != "box"
+                           for o in objs)
+        if exact or not heavy_on_top:
+            assert feasible(graph, heavy) == solvable, heavy
+        else:
+            assert solvable or not feasible(graph, heavy), heavy

@@ -1,9 +1,12 @@
 """The whole pipeline on pixels and physics: the trained detector perceives the head camera's
 image, LESAMPLE plans with Fast Downward, the simulated Digit packs with BiRRT motions."""
 
+import pytest
+
 from lesample.loop.runner import EpisodeConfig, run_episode
 
 
+@pytest.mark.slow
 def test_lesample_packs_a_scene_from_images_in_pybullet():
     events = []
     record = run_episode(EpisodeConfig(scene="s1", entropy=0.3, sim="pybullet",

@@ -3,6 +3,8 @@ of the same cost as the fast-downward.py driver, and the same verdicts."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -47,7 +49,12 @@ def test_inprocess_reports_bad_pddl_as_the_driver_does(tmp_path):
 
 
 def test_task_planner_uses_the_inprocess_path_when_asked(catalogue):
+    """Same plan lengths, and each path ran what it says: the in-process path starts only the
+    ``downward`` search binary, the driver path a ``fast-downward.py`` process."""
     scene = load_scene("s1", catalogue)
     fast = TaskPlanner(PlannerOptions(inprocess=True), catalogue)
     slow = TaskPlanner(PlannerOptions(), catalogue)
     assert len(fast.solve(scene.graph, scene.classes)) == len(slow.solve(scene.graph, scene.classes))
+    assert Path(fast.last.command[0]).name == "downward"
+    assert not any(arg.endswith("fast-downward.py") for arg in fast.last.command)
+    assert any(arg.endswith("fast-downward.py") for arg in slow.last.command)

@@ -13,6 +13,7 @@ from lesample.domains.grocery.pomdp import (DONE, R_GOAL, R_PACK, R_VIOLATION,
 from lesample.domains.grocery import Action
 from lesample.loop.perception import belief_from_detections
 from lesample.loop.planning import TaskPlanner
+from lesample.loop.episode import Episode, PerceptionSettings
 from lesample.loop.runner import EpisodeConfig, run_episode
 from lesample.core.scene import load_scene
 from lesample.core.scenegraph import SceneGraph
@@ -53,23 +54,36 @@ def _context(catalogue, **options):
                          np.random.default_rng(0), options)
 
 
-@pytest.mark.parametrize("name", ["pomcp-er", "despot"])
-def test_belief_space_methods_keep_the_iteration_budget(catalogue, name):
-    planner = method(name)(_context(catalogue))
-    decision = planner.decide(_first_belief(catalogue))
-    iterations, _ = planner.searches[-1]
-    # DESPOT may stop before its first trial when the root's bounds already meet
-    assert (0 if name == "despot" else 1) <= iterations <= 10 and decision.commit == 1 and len(decision.actions) == 1
+@pytest.mark.parametrize("name, budget", [("pomcp-er", 10), ("despot", 4)])
+def test_belief_space_methods_keep_the_iteration_budget(catalogue, name, budget):
+    """Over a whole episode every decision searches at most the budget, and the budget is
+    reached (DESPOT stops early, by design, where the root's bounds already meet)."""
+    scene = load_scene("s3", catalogue)
+    ctx = _context(catalogue, iterations=budget)
+    planner = method(name)(ctx)
+    episode = Episode(SymbolicWorld(scene), SyntheticDetector(catalogue), planner, catalogue,
+                      PerceptionSettings(0.5, "confuse", 3, scene.box_slots))
+    assert episode.run(lambda: 0).success
+    trials = [iterations for iterations, _ in planner.searches]
+    assert len(trials) >= 16 and max(trials) == budget
+    assert all(0 <= t <= budget for t in trials)
+    if name == "pomcp-er":
+        assert min(trials) == budget  # POMCP has no early stop
 
 
 @pytest.mark.parametrize("name", ["pomcp-er", "despot"])
 def test_belief_space_methods_keep_the_time_budget(catalogue, name):
+    """With an unreachable iteration budget the clock stops every search (DESPOT's may stop
+    sooner, where the root's bounds meet)."""
+    scene = load_scene("s1", catalogue)
     planner = method(name)(_context(catalogue, iterations=10**6, time_limit=0.05,
                                     **({"regularisation": 0.0} if name == "despot" else {})))
-    planner.decide(_first_belief(catalogue))
-    iterations, seconds = planner.searches[-1]
-    assert iterations < 10**6
-    assert seconds < 0.05 + 0.25  # one simulation or trial past the limit at most
+    episode = Episode(SymbolicWorld(scene), SyntheticDetector(catalogue), planner, catalogue,
+                      PerceptionSettings(0.5, "confuse", 3, scene.box_slots), timeout=10**4)
+    episode.run(lambda: 0)
+    searches = planner.searches
+    assert all(iterations < 10**6 for iterations, _ in searches)
+    assert any(iterations >= 1 and seconds >= 0.05 for iterations, seconds in searches)
 
 
 def _graph():

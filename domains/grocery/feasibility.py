@@ -15,8 +15,11 @@ from lesample.core.scenegraph import SceneGraph
 def feasible(graph: SceneGraph, heavy: Mapping[str, bool]) -> bool:
     """Whether the goal is reachable from ``graph`` if the objects weigh as ``heavy`` says.
 
-    Exact for this domain: every heavy item needs its own floor slot, and light items need at
-    least one packed item to rest on. A method uses it to reject a hypothesis before paying
+    Every heavy item needs its own floor slot, and light items need at least one packed item
+    to rest on. Exact wherever no item believed heavy is already packed on top of another (the
+    only states a plan can reach); for such a hypothesis the planner's goal, "every item
+    packed", already holds for that item, and this check is conservative (it may reject a
+    solvable hypothesis, never accept an unsolvable one). A method uses it to reject a hypothesis before paying
     for a planner call that could only prove unsolvability (which exhausts the state space).
     """
     n_heavy = sum(1 for o in graph.objects if heavy[o])

@@ -7,11 +7,10 @@ import time
 
 import click
 
-from lesample.cli.common import EXIT_CODES_EPILOG
+from lesample.cli.common import (EXIT_CODES_EPILOG, fd_option, perception_option, sim_option,
+                                 world_perception)
 from lesample.core.entropy import NOISE_MODELS
 from lesample.methods import METHODS
-from lesample.loop.perception import DETECTORS
-from lesample.loop.world import SIMULATORS
 
 
 def _split(value: str | None, known: list[str] | None = None, name: str = "") -> tuple[str, ...]:
@@ -39,13 +38,9 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
               help="Runs per method, scene, entropy and noise model.")
 @click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=900.0,
               show_default=True, help="Episode time limit in seconds (the paper's 15 minutes).")
-@click.option("--sim", type=click.Choice(list(SIMULATORS)), default="symbolic", show_default=True)
-@click.option("--perception", type=click.Choice(list(DETECTORS)), default="synthetic",
-              show_default=True)
-@click.option("--fd", type=click.Choice(["inprocess", "driver"]), default="inprocess",
-              show_default=True,
-              help="Fast Downward: translator in the worker and only the search as a subprocess "
-                   "(the same plans, ~4x faster calls), or the fast-downward.py driver.")
+@sim_option("symbolic")
+@perception_option("synthetic")
+@fd_option
 @click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
               help="Local worker processes.")
 @click.option("--ray", "ray_address", default=None,
@@ -67,6 +62,7 @@ def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, percept
     from lesample.experiment.results import ResultsFile
     from lesample.loop.planning import PlannerOptions
 
+    perception = world_perception(sim, perception)
     protocol = ExperimentProtocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
                         planner=PlannerOptions(inprocess=fd == "inprocess"),
                         noises=_split(noise, list(NOISE_MODELS), "--noise"),

@@ -13,6 +13,10 @@ import click
 from lesample.core.entropy import NOISE_MODELS
 from lesample.errors import FormatError
 from lesample.fileio import STDIO, read_text
+from lesample.loop.perception import DETECTORS
+from lesample.loop.world import SIMULATORS, simulator_options
+from lesample.methods import METHODS
+from lesample.registry import choices_help
 
 EXIT_CODES_EPILOG = ("Exit codes: 0 ok; 10 unsolvable; 11 no plan; 12 validation failed; "
                      "13 action failed; 14 goal not reached; 20 time limit; 21 memory limit; "
@@ -32,6 +36,62 @@ noise_option = click.option("--noise", type=click.Choice(NOISE_MODELS), default=
                                  "from the belief.")
 seed_option = click.option("--seed", type=int, default=0, show_default=True,
                            help="Seed of every random choice.")
+
+
+def method_option(default: str = "lesample"):
+    return click.option("--method", type=click.Choice(list(METHODS)), default=default,
+                        show_default=True, help="The planning method. " + choices_help(METHODS))
+
+
+def sim_option(default: str, help: str = "The world the plan runs in. "):
+    return click.option("--sim", type=click.Choice(list(SIMULATORS)), default=default,
+                        show_default=True, help=help + choices_help(SIMULATORS))
+
+
+def perception_option(default: str | None):
+    return click.option("--perception", type=click.Choice(list(DETECTORS)), default=default,
+                        show_default=default is not None,
+                        help="How the scene is perceived (default: the simulator's own; an "
+                             "image detector needs a simulator that renders). "
+                             + choices_help(DETECTORS))
+
+
+fd_option = click.option("--fd", type=click.Choice(["inprocess", "driver"]), default="inprocess",
+                         show_default=True,
+                         help="inprocess: FD's translator in this process, its search binary as "
+                              "a subprocess; driver: a fast-downward.py call per plan. Same "
+                              "plans.")
+
+
+def view_options(command):
+    """--gui, --record and --snapshot: how a physical simulator shows an episode."""
+    command = click.option("--snapshot", default=None,
+                           help="A PNG of the final box (a physical simulator).")(command)
+    command = click.option("--record", default=None,
+                           help="Record a video, .mp4 or .gif (a physical simulator).")(command)
+    return click.option("--gui", is_flag=True,
+                        help="Open the simulator's window (needs a display).")(command)
+
+
+def world_perception(sim: str, perception: str | None) -> str:
+    """The perception for ``sim`` (its registry entry's default when None); one the
+    simulator cannot feed is a usage error."""
+    entry = SIMULATORS[sim]
+    perception = perception or entry.perception
+    if perception not in entry.perceptions:
+        raise click.UsageError(f"--perception {perception} needs --sim "
+                               + " or ".join(n for n, e in SIMULATORS.items()
+                                             if perception in e.perceptions))
+    return perception
+
+
+def world_options(sim: str, **given) -> dict:
+    """The options of ``given`` that ``sim`` takes; one set that it does not take is a usage
+    error (``--record`` with the symbolic world would silently write nothing)."""
+    try:
+        return simulator_options(sim, **given)
+    except ValueError as err:
+        raise click.UsageError(str(err)) from None
 
 
 def output_option(default: str = STDIO, help: str = "Output file ('-' for stdout)."):

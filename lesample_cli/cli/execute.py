@@ -6,13 +6,14 @@ import click
 
 from lesample import errors
 from lesample.core.catalogue import default_catalogue
-from lesample.cli.common import EXIT_CODES_EPILOG, output_option
+from lesample.cli.common import (EXIT_CODES_EPILOG, output_option, sim_option, view_options,
+                                 world_options)
 from lesample.errors import FormatError
 from lesample.loop.execution import execute_plan
 from lesample.fileio import display_name, dump_json, read_text, write_text
 from lesample.domains.grocery import Action, read_hypothesis
 from lesample.core.scene import dump_scene, load_scene
-from lesample.loop.world import SIMULATORS, simulator
+from lesample.loop.world import simulator
 from lesample.fd_wrapper import read_plan
 
 
@@ -30,15 +31,12 @@ def _actions(plan_path: str, text: str) -> list[Action]:
 @click.argument("plan_path", metavar="PLAN")
 @click.option("--state", "state_path", required=True,
               help="The true world: a scene YAML (or s1 ... s5), or a --state-out file.")
-@click.option("--sim", type=click.Choice(list(SIMULATORS)), default="pybullet",
-              show_default=True, help="The simulator that executes the plan.")
+@sim_option("pybullet", help="The simulator that executes the plan. ")
 @click.option("--problem", "problem_path", default=None,
               help="Read the sampled hypothesis from this problem instead of the plan.")
 @output_option(help="Observation JSON ('-' for stdout).")
 @click.option("--state-out", default=None, help="Write the world after execution (scene YAML).")
-@click.option("--gui", is_flag=True, help="pybullet: open the simulator's window.")
-@click.option("--record", default=None, help="pybullet: record a video (.mp4 or .gif).")
-@click.option("--snapshot", default=None, help="pybullet: a PNG of the final box.")
+@view_options
 @click.option("--seed", type=int, default=0, show_default=True,
               help="Seed of the simulator's samplers (pybullet).")
 def execute(plan_path: str, state_path: str, sim: str, problem_path: str | None, output: str,
@@ -56,8 +54,7 @@ def execute(plan_path: str, state_path: str, sim: str, problem_path: str | None,
     hypothesis = read_hypothesis(read_text(problem_path) if problem_path else text)
     catalogue = default_catalogue()
     scene = load_scene(state_path, catalogue)
-    options = {"gui": gui, "record": record, "snapshot": snapshot, "seed": seed} \
-        if sim == "pybullet" else {}
+    options = world_options(sim, gui=gui, record=record, snapshot=snapshot, seed=seed)
     world = simulator(sim)(scene, **options)
     try:
         report = execute_plan(world, _actions(plan_path, text), hypothesis)

@@ -6,28 +6,21 @@ import click
 from rich.console import Console
 
 from lesample import errors
-from lesample.cli.common import (EXIT_CODES_EPILOG, entropy_option, noise_option,
-                                     seed_option)
+from lesample.cli.common import (EXIT_CODES_EPILOG, entropy_option, fd_option, method_option,
+                                 noise_option, perception_option, seed_option, sim_option,
+                                 view_options, world_options, world_perception)
 from lesample.fileio import dump_json, write_text
-from lesample.methods import METHODS
-from lesample.loop.perception import DETECTORS
 from lesample.loop.planning import PlannerOptions
-from lesample.loop.world import SIMULATORS
 
 
 @click.command(epilog=EXIT_CODES_EPILOG)
 @click.option("--scene", required=True, help="Scene YAML, or a shipped scene (s1 ... s5).")
 @entropy_option()
-@click.option("--method", type=click.Choice(list(METHODS)), default="lesample",
-              show_default=True)
+@method_option()
 @noise_option
 @seed_option
-@click.option("--sim", type=click.Choice(list(SIMULATORS)), default="pybullet",
-              show_default=True)
-@click.option("--perception", type=click.Choice(list(DETECTORS)), default=None,
-              help="detector: the trained model on the head camera's images (the default with "
-                   "--sim pybullet); synthetic: the simulated detector (the default, and the only "
-                   "choice, with --sim symbolic, which renders no images).")
+@sim_option("pybullet")
+@perception_option(None)
 @click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=900.0,
               show_default=True,
               help="Seconds of episode time (planning + motion planning + robot time).")
@@ -35,13 +28,8 @@ from lesample.loop.world import SIMULATORS
 @click.option("--search", default=None, help="Fast Downward search string.")
 @click.option("--alias", default=None, help="Fast Downward alias instead of --search.")
 @click.option("--planner", "driver", default=None, help="A fast-downward.py to use.")
-@click.option("--fd", type=click.Choice(["inprocess", "driver"]), default="inprocess",
-              show_default=True,
-              help="inprocess: FD's translator in this process, its search binary as a "
-                   "subprocess; driver: a fast-downward.py call per plan. Same plans.")
-@click.option("--gui", is_flag=True, help="pybullet: open the simulator's window.")
-@click.option("--record", default=None, help="pybullet: record a video (.mp4 or .gif).")
-@click.option("--snapshot", default=None, help="pybullet: a PNG of the final box.")
+@fd_option
+@view_options
 @click.option("--quiet", "-q", is_flag=True, help="Only the summary.")
 def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: str,
          perception: str | None, timeout: float, json_out: str | None, search: str | None,
@@ -58,12 +46,8 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
     from lesample.cli.view import LoopView, summary_table
     from lesample.loop.runner import EpisodeConfig, run_episode
 
-    if perception is None:
-        perception = "detector" if sim == "pybullet" else "synthetic"
-    if perception == "detector" and sim != "pybullet":
-        raise click.UsageError("--perception detector needs --sim pybullet (images)")
-    sim_options = {"gui": gui, "record": record, "snapshot": snapshot, "seed": seed} \
-        if sim == "pybullet" else {}
+    perception = world_perception(sim, perception)
+    sim_options = world_options(sim, gui=gui, record=record, snapshot=snapshot, seed=seed)
     config = EpisodeConfig(scene=scene, entropy=entropy, method=method, noise=noise, seed=seed,
                            sim=sim, perception=perception, timeout=timeout,
                            planner=PlannerOptions(search=search, alias=alias, driver=driver,

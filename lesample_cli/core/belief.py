@@ -28,7 +28,7 @@ import numpy as np
 from lesample.core.catalogue import Catalogue, default_catalogue
 from lesample.core.entropy import belief_entropy, object_entropies
 from lesample.errors import FormatError
-from lesample.fileio import display_name, dump_json, load_json
+from lesample.fileio import check_header, display_name, dump_json, load_json
 from lesample.core.scenegraph import BOX, SceneGraph
 
 FORMAT = "lesample-belief"
@@ -143,11 +143,7 @@ def _object(entry: Any, k: int, classes: tuple[str, ...], source: str) -> tuple[
 
 def parse_belief(data: Any, source: str, catalogue: Catalogue | None = None) -> Belief:
     catalogue = catalogue or default_catalogue()
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise FormatError(f"not a belief file (expected \"format\": \"{FORMAT}\")", source=source)
-    if data.get("version") != VERSION:
-        raise FormatError(f"belief version {data.get('version')!r}, this lesample reads "
-                          f"version {VERSION}", source=source)
+    check_header(data, FORMAT, VERSION, source, "belief file")
     classes = tuple(data.get("classes") or ())
     unknown = [c for c in classes if c not in catalogue]
     if unknown or not classes:

@@ -27,7 +27,7 @@ from typing import Any
 from lesample import problems
 from lesample.core.catalogue import Catalogue, default_catalogue
 from lesample.errors import FormatError
-from lesample.fileio import display_name, load_yaml
+from lesample.fileio import check_header, display_name, load_yaml
 from lesample.domains.grocery import NAME
 from lesample.core.scenegraph import BOX, TABLE, SceneGraph
 
@@ -104,11 +104,7 @@ def _item(entry: Any, index: int, source: str) -> SceneItem:
 
 def parse_scene(data: Any, source: str, catalogue: Catalogue | None = None) -> Scene:
     catalogue = catalogue or default_catalogue()
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise FormatError(f"not a scene file (expected 'format: {FORMAT}')", source=source)
-    if data.get("version") != VERSION:
-        raise FormatError(f"scene version {data.get('version')!r}, this lesample reads "
-                          f"version {VERSION}", source=source)
+    check_header(data, FORMAT, VERSION, source, "scene file")
     box = data.get("box") or {}
     if not isinstance(box, dict) or not isinstance(box.get("slots"), int):
         raise FormatError("box: expected a mapping with an integer 'slots'", source=source)

@@ -25,6 +25,7 @@ import numpy as np
 
 from lesample.detector.camera import Frame
 from lesample.errors import FileError, FormatError
+from lesample.fileio import check_header
 
 FORMAT = "lesample-frame"
 VERSION = 1
@@ -111,8 +112,9 @@ def load_frame(path: str | os.PathLike) -> tuple[Frame, int]:
 
 
 def _parse(data, rgb: np.ndarray, side: str, image: str) -> tuple[Frame, int]:
-    if str(_field(data, "format", side)) != FORMAT or int(_field(data, "version", side)) != VERSION:
-        raise FormatError(f"not a lesample frame sidecar ({FORMAT} v{VERSION})", source=side)
+    check_header({"format": str(_field(data, "format", side)),
+                  "version": int(_field(data, "version", side))}, FORMAT, VERSION, side,
+                 "lesample frame sidecar")
     hw = rgb.shape[:2]
     depth = _field(data, "depth", side, hw).astype(np.float32)
     instances = _field(data, "instances", side, hw).astype(np.int32)

@@ -18,6 +18,7 @@ from torch import nn
 
 from lesample.detector.crops import CROP, N_FEATURES
 from lesample.errors import FileError, FormatError
+from lesample.fileio import check_header
 
 SHIPPED_WEIGHTS = Path(__file__).with_name("weights.pt")
 FORMAT = "lesample-detector"
@@ -98,9 +99,7 @@ def load_classifier(path: str | Path | None = None,
         data = torch.load(source, map_location="cpu", weights_only=True)
     except Exception as err:  # torch raises many kinds for a corrupt file
         raise FormatError(f"not a torch weights file ({type(err).__name__})", source=source) from None
-    if not isinstance(data, dict) or data.get("format") != FORMAT or data.get("version") != VERSION:
-        raise FormatError(f"not a lesample detector weights file (format {FORMAT} v{VERSION})",
-                          source=source)
+    check_header(data, FORMAT, VERSION, source, "lesample detector weights file")
     names = tuple(data.get("classes") or ())
     if classes is not None and names != tuple(classes):
         raise FormatError(f"weights are for classes {list(names)}, the catalogue has "

@@ -11,10 +11,11 @@ from dataclasses import dataclass, field
 from typing import Any, Iterable
 
 from lesample.loop.planning import PlannerOptions
-from lesample.loop.runner import EpisodeConfig
+from lesample.loop.world import simulator_options
+from lesample.methods import PAPER_METHODS
+from lesample.loop.runner import RECORD_FORMAT, RECORD_VERSION, EpisodeConfig
 from lesample.core.scene import SHIPPED
 
-PAPER_METHODS = ("lesample", "ffreplan", "bpstream", "despot", "pomcp-er")
 PRESETS = {"table1": (0.3, 0.4, 0.5),  # Table I, Figs. 5-7: "H values between 0.3 and 0.5"
            "sweep": (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)}  # Fig. 9
 PAPER_RUNS = 5
@@ -60,7 +61,7 @@ class ExperimentProtocol:
         return specs
 
     def config(self, spec: EpisodeSpec) -> EpisodeConfig:
-        sim_options = {"seed": spec.seed} if self.sim == "pybullet" else {}
+        sim_options = simulator_options(self.sim, seed=spec.seed)
         return EpisodeConfig(scene=spec.scene, entropy=spec.entropy, method=spec.method,
                              noise=spec.noise, seed=spec.seed, sim=self.sim,
                              perception=self.perception, timeout=self.timeout,
@@ -82,7 +83,7 @@ def run_spec(protocol: ExperimentProtocol, spec: EpisodeSpec) -> dict[str, Any]:
     try:
         record = run_episode(config)
     except Exception as err:  # noqa: BLE001 - recorded, reported, never silently dropped
-        record = {"format": "lesample-run", "version": 1, "method": spec.method,
+        record = {"format": RECORD_FORMAT, "version": RECORD_VERSION, "method": spec.method,
                   "scene": spec.scene, "entropy": spec.entropy, "noise": spec.noise,
                   "seed": spec.seed, "result": None, "config": config.to_dict(),
                   "error": f"{type(err).__name__}: {err}"}

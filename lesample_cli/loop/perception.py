@@ -36,9 +36,17 @@ class Detector(Protocol):
     def detect(self, world: Any) -> list[Detection]: ...
 
 
-DETECTORS: dict[str, str] = {
-    "synthetic": "lesample.sim.synthetic:SyntheticDetector",
-    "detector": "lesample.detector.model:ImageDetector",
+@dataclass(frozen=True)
+class DetectorEntry:
+    factory: str  # "module:attribute" of a class taking no arguments
+    help: str
+
+
+DETECTORS: dict[str, DetectorEntry] = {
+    "synthetic": DetectorEntry("lesample.sim.synthetic:SyntheticDetector",
+                               "the simulated detector (reads the scene, as a sensor model must)"),
+    "detector": DetectorEntry("lesample.detector.model:ImageDetector",
+                              "the trained CNN on the head camera's images"),
 }
 
 

@@ -33,6 +33,7 @@ class TaskPlanner:
     catalogue: Catalogue = field(default_factory=default_catalogue)
     calls: int = 0
     seconds: float = 0.0
+    last: fd_wrapper.PlanResult | None = None  # the last call's result, command line included
 
     def __post_init__(self) -> None:
         self._scratch = tempfile.TemporaryDirectory(prefix="lesample-plan-")
@@ -50,13 +51,13 @@ class TaskPlanner:
         self.calls += 1
         try:
             solve = fd_wrapper.plan_inprocess if self.options.inprocess else fd_wrapper.plan
-            result = solve(self.domain, path, search=self.options.search,
-                           alias=self.options.alias, time_limit=self.options.time_limit,
-                           driver=self.options.driver)
+            self.last = solve(self.domain, path, search=self.options.search,
+                              alias=self.options.alias, time_limit=self.options.time_limit,
+                              driver=self.options.driver)
         finally:
             self.seconds += time.perf_counter() - start
             path.unlink(missing_ok=True)
-        return [Action.parse(a) for a in result.actions]
+        return [Action.parse(a) for a in self.last.actions]
 
     def close(self) -> None:
         self._scratch.cleanup()

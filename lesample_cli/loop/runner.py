@@ -17,7 +17,7 @@ from lesample.core.scene import load_scene, resolve
 from lesample.versions import versions
 from lesample.loop.world import simulator
 
-RECORD_FORMAT = "lesample-run"
+RECORD_FORMAT, RECORD_VERSION = "lesample-run", 1
 
 
 @dataclass
@@ -59,7 +59,7 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> dict[st
     finally:
         planner.close()
         world.close()
-    return {"format": RECORD_FORMAT, "version": 1, "lesample": lesample.__version__,
+    return {"format": RECORD_FORMAT, "version": RECORD_VERSION, "lesample": lesample.__version__,
             "scene": scene.name, "scene_path": resolve(config.scene), "method": config.method,
             "entropy": config.entropy, "noise": config.noise, "seed": config.seed,
             "sim": config.sim, "perception": config.perception,

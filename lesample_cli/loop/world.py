@@ -6,8 +6,8 @@ hand, whether the action succeeded, how long the robot took, and the structure o
 graph afterwards (supports are perceived deterministically, as the paper assumes). Only an
 executor may read the ground truth.
 
-Simulators are registered by name in ``SIMULATORS`` and imported only when asked for, so the
-light ones never pay for pybullet.
+Simulators are registered by name in ``SIMULATORS``, each entry with its options and its
+default perception, and imported only when asked for, so the light ones never pay for pybullet.
 """
 
 from __future__ import annotations
@@ -56,12 +56,44 @@ class Executor(Protocol):
     def close(self) -> None: ...
 
 
-# name -> "module:factory"; a factory takes (scene, **options) and returns an Executor.
-SIMULATORS: dict[str, str] = {
-    "symbolic": "lesample.sim.symbolic:SymbolicWorld",
-    "pybullet": "lesample.sim.pybullet_world:PybulletWorld",
+@dataclass(frozen=True)
+class SimulatorEntry:
+    factory: str  # "module:attribute"; it takes (scene, **options) and returns an Executor
+    help: str
+    perception: str  # the detector a loop perceives with unless told otherwise
+    perceptions: tuple[str, ...]  # the detectors it can feed (an image detector needs images)
+    options: tuple[str, ...] = ()  # the options its factory takes, of SIMULATOR_OPTIONS
+
+
+# Options a simulator may take; a command passes a simulator only those it declares.
+SIMULATOR_OPTIONS = ("gui", "record", "snapshot", "seed")
+
+SIMULATORS: dict[str, SimulatorEntry] = {
+    "symbolic": SimulatorEntry("lesample.sim.symbolic:SymbolicWorld",
+                               "exact and instant, a nominal 10 s of robot time an action",
+                               perception="synthetic", perceptions=("synthetic",)),
+    "pybullet": SimulatorEntry("lesample.sim.pybullet_world:PybulletWorld",
+                               "a simulated Digit packs physically, arms moved by BiRRT",
+                               perception="detector", perceptions=("detector", "synthetic"),
+                               options=SIMULATOR_OPTIONS),
 }
 
 
 def simulator(name: str) -> Callable[..., Executor]:
     return load(SIMULATORS, name, "simulator")
+
+
+def simulator_options(name: str, **given: Any) -> dict[str, Any]:
+    """The options of ``given`` that simulator ``name`` takes. A seed it does not take is
+    dropped (its world is deterministic); a view option (gui, record, snapshot) that it does
+    not take but that is set is a ValueError: a silently missing video helps nobody."""
+    entry = SIMULATORS[name]
+    unknown = [k for k in given if k not in SIMULATOR_OPTIONS]
+    if unknown:
+        raise TypeError(f"not a simulator option: {unknown[0]}")
+    refused = [k for k, v in given.items()
+               if k not in entry.options and k != "seed" and v not in (None, False)]
+    if refused:
+        takers = ", ".join(n for n, e in SIMULATORS.items() if refused[0] in e.options)
+        raise ValueError(f"--{refused[0]} needs a simulator that takes it ({takers})")
+    return {k: v for k, v in given.items() if k in entry.options}

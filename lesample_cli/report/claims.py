@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lesample.report.tables import LABELS, Row, select, stat
+from lesample.methods import label
+from lesample.report.tables import Row, select, stat
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,7 @@ def paired(data: list[Row], a: str, b: str, noise: str, metric: str,
 
 
 def _fmt(methods: list[str], values: list[float], unit: str = "") -> str:
-    return ", ".join(f"{LABELS.get(m, m)} {v:.2f}{unit}" for m, v in zip(methods, values))
+    return ", ".join(f"{label(m)} {v:.2f}{unit}" for m, v in zip(methods, values))
 
 
 def _least(data, noise, metric, best: str, among: list[str], text: str, unit="") -> Claim:
@@ -87,7 +88,7 @@ def low_entropy_claims(data: list[Row], noise: str) -> list[Claim]:
         sub = select(data, method, noise, low_entropy=True)
         if sub:
             success, timed = stat(sub, "success")[0], stat(sub, "timed_out")[0]
-            claims.append(Claim(f"{LABELS[method]} does not finish before the 900 s timeout",
+            claims.append(Claim(f"{label(method)} does not finish before the 900 s timeout",
                                 success == 0.0, f"success {100 * success:.0f}%, "
                                                 f"timed out {100 * timed:.0f}%"))
     return claims

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lesample.report.tables import (LABELS, Row, entropies, noises, ordered_methods, select,
+from lesample.methods import label
+from lesample.report.tables import (Row, entropies, noises, ordered_methods, select,
                                     stat)
 
 
@@ -31,7 +32,7 @@ def _bars(data: list[Row], metrics: list[tuple[str, str]], title: str, path: Pat
             stats = [stat(select(data, m, noise, low_entropy=True), metric) for m in methods]
             ax.bar(range(len(methods)), [s[0] for s in stats], 0.6,
                    yerr=[s[1] for s in stats], capsize=3, color=f"C{row}")
-            ax.set_xticks(range(len(methods)), [LABELS.get(m, m) for m in methods],
+            ax.set_xticks(range(len(methods)), [label(m) for m in methods],
                           rotation=30, ha="right", fontsize=8)
             ax.set_title(f"noise: {noise}", fontsize=9)
             ax.set_ylabel(ylabel)
@@ -48,16 +49,16 @@ def _sweep(data: list[Row], path: Path) -> Path:
     fig, axes = plt.subplots(3, len(panels), figsize=(4.2 * len(panels), 9.2), squeeze=False)
     hs = entropies(data)
     for col, noise in enumerate(panels):
-        for row, (metric, label) in enumerate((("planning_time", "planning time (s)"),
+        for row, (metric, axis_label) in enumerate((("planning_time", "planning time (s)"),
                                                ("execution_time", "execution time (s)"),
                                                ("mistakes", "mistakes"))):
             ax = axes[row][col]
             for method in ordered_methods(data):
                 stats = [stat(select(data, method, noise, entropy=h), metric) for h in hs]
                 ax.errorbar(hs, [s[0] for s in stats], yerr=[s[1] for s in stats], capsize=2,
-                            marker="o", markersize=3, label=LABELS.get(method, method))
+                            marker="o", markersize=3, label=label(method))
             ax.set_xlabel("H")
-            ax.set_ylabel(label)
+            ax.set_ylabel(axis_label)
             ax.set_title(f"noise: {noise}", fontsize=9)
     axes[0][0].legend(fontsize=7)
     fig.suptitle("Planning time, execution time and mistakes against H (cf. Fig. 9)",

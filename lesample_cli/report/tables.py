@@ -11,15 +11,9 @@ import statistics
 from dataclasses import dataclass
 from typing import Any, Iterable
 
-from lesample.experiment.protocol import PAPER_METHODS, PRESETS
+from lesample.experiment.protocol import PRESETS
+from lesample.methods import METHODS, PAPER_METHODS, label
 
-# Table I of the paper (H in 0.3-0.5): total time (s), time per action (s), items packed.
-# DESPOT and POMCP-ER timed out; the paper sets their total time to 900 s (its "**").
-PAPER_TABLE1 = {"lesample": (411.3, 11.5, 8.0), "ffreplan": (658.3, 13.2, 8.0),
-                "bpstream": (770.4, 20.3, 8.0), "despot": (900.0, 71.0, 4.5),
-                "pomcp-er": (900.0, 539.9, 1.0)}
-LABELS = {"lesample": "LESAMPLE", "ffreplan": "FF-Replan", "bpstream": "BPSTREAM*",
-          "despot": "DESPOT", "pomcp-er": "POMCP-ER"}
 METRICS = ("total_time", "time_per_action", "items_packed", "mistakes", "actions", "success",
            "planning_time", "execution_time")
 TABLE1_RANGE = (min(PRESETS["table1"]), max(PRESETS["table1"]))
@@ -102,11 +96,11 @@ def table1(data: list[Row], noise: str) -> str:
         sub = select(data, method, noise, low_entropy=True)
         if not sub:
             continue
-        paper = PAPER_TABLE1.get(method)
+        paper = METHODS[method].paper_table1 if method in METHODS else None
         ptot, ptpa, pitems = (f"{paper[0]:.1f}" + ("**" if paper[0] >= 900 else ""),
                               f"{paper[1]:.1f}", f"{paper[2]:.1f}") if paper else ("-",) * 3
         success = stat(sub, "success")[0]
-        lines.append(f"| {LABELS.get(method, method)} | {len(sub)} | {cell(sub, 'total_time')} "
+        lines.append(f"| {label(method)} | {len(sub)} | {cell(sub, 'total_time')} "
                      f"| {ptot} | {cell(sub, 'time_per_action', 2)} | {ptpa} "
                      f"| {cell(sub, 'items_packed')} | {pitems} | {cell(sub, 'mistakes', 2)} "
                      f"| {cell(sub, 'actions')} | {100 * success:.0f}% "
@@ -123,7 +117,7 @@ def sweep_table(data: list[Row], noise: str, metric: str, digits: int = 2) -> st
         for h in hs:
             mean, _ = stat(select(data, method, noise, entropy=h), metric)
             cells.append("-" if mean != mean else f"{mean:.{digits}f}")
-        lines.append(f"| {LABELS.get(method, method)} | " + " | ".join(cells) + " |")
+        lines.append(f"| {label(method)} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -133,7 +127,7 @@ def cost_table(data: list[Row]) -> str:
              "wall time per episode (s) |", "|---|---|---|---|---|---|"]
     for method in ordered_methods(data):
         sub = select(data, method)
-        lines.append(f"| {LABELS.get(method, method)} | {len(sub)} "
+        lines.append(f"| {label(method)} | {len(sub)} "
                      f"| {cell(sub, 'planning_time', 3)} | {cell(sub, 'plan_calls')} "
                      f"| {cell(sub, 'decisions')} | {cell(sub, 'wall_time', 3)} |")
     return "\n".join(lines)
