@@ -1,7 +1,8 @@
 """How often each noise model ranks a wrong class first, at H = 0.1 ... 0.9.
 
 Base confidences are the synthetic detector's (true class 0.97), over the 8 items of every
-shipped scene and 200 seeds each. Run:  python bench/noise.py
+shipped scene and 200 seeds each; each model at its default wrong-top share, then the wrong-top
+knob (--wrong-top) on ``smooth`` and ``confuse``. Run:  python bench/noise.py
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ ENTROPIES = (0.1, 0.3, 0.5, 0.7, 0.9)
 SEEDS = 200
 
 
-def wrong_top_rate(noise: str, entropy: float) -> float:
+def wrong_top_rate(noise: str, entropy: float, wrong_top: float | None = None) -> float:
     catalogue = default_catalogue()
     detector = SyntheticDetector(catalogue)
     wrong = total = 0
@@ -26,7 +27,7 @@ def wrong_top_rate(noise: str, entropy: float) -> float:
         truth = np.array([catalogue.names.index(i.cls) for i in scene.items])
         base = np.array([d.confidences for d in detector.detect(scene)])
         for seed in range(SEEDS):
-            wrong += int((inject(base, entropy, noise, seed).argmax(axis=1) != truth).sum())
+            wrong += int((inject(base, entropy, noise, seed, wrong_top).argmax(axis=1) != truth).sum())
             total += len(truth)
     return wrong / total
 
@@ -34,9 +35,12 @@ def wrong_top_rate(noise: str, entropy: float) -> float:
 def main() -> None:
     print("| noise | " + " | ".join(f"H = {h}" for h in ENTROPIES) + " |")
     print("|---|" + "---|" * len(ENTROPIES))
-    for noise in NOISE_MODELS:
-        rates = [wrong_top_rate(noise, h) for h in ENTROPIES]
-        print(f"| {noise} | " + " | ".join(f"{100 * r:.1f}%" for r in rates) + " |")
+    rows = [(noise, None) for noise in NOISE_MODELS]
+    rows += [(noise, eps) for noise in ("smooth", "confuse") for eps in (0.1, 0.25, 0.5)]
+    for noise, eps in rows:
+        rates = [wrong_top_rate(noise, h, eps) for h in ENTROPIES]
+        name = noise if eps is None else f"{noise}, --wrong-top {eps:g}"
+        print(f"| {name} | " + " | ".join(f"{100 * r:.1f}%" for r in rates) + " |")
 
 
 if __name__ == "__main__":

@@ -28,7 +28,7 @@ def main() -> None:
     rows = []
     for seed in range(args.runs):
         r = run_episode(EpisodeConfig(scene=args.scene, entropy=args.entropy, seed=seed,
-                                      sim="pybullet", timeout=args.timeout))["result"]
+                                      sim="pybullet", timeout=args.timeout)).result
         per_action = r["robot_time"] / max(1, r["actions"])
         rows.append((r["wall_time"], per_action, r["time_per_action"]))
         print(f"seed {seed}: success {r['success']}, packed {r['items_packed']}/8, "

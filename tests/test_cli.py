@@ -80,8 +80,8 @@ def test_loop_writes_its_record(tmp_path):
     result = run_cli("loop", "--scene", "s2", "--entropy", "0.4", "--seed", "1", "--json-out", out)
     assert result.returncode == 0, result.stderr
     record = json.loads(out.read_text())
-    assert record["result"]["success"] and record["seed"] == 1
-    assert (record["sim"], record["perception"]) == ("pybullet", "detector")  # the defaults
+    assert record.result["success"] and record.seed == 1
+    assert (record.sim, record.perception) == ("pybullet", "detector")  # the defaults
     assert "success" in result.stdout and "plan calls" in result.stdout
 
 

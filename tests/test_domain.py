@@ -15,6 +15,7 @@ from lesample.core.sampling import sample
 from lesample.core.scene import SHIPPED, load_scene
 from lesample.core.scenegraph import SceneGraph
 from lesample.sim.synthetic import SyntheticDetector
+from lesample.domains.grocery.optimal import fewest_actions
 from tests.pddl_facts import goal_facts, init_facts
 
 DOMAIN = grocery.DOMAIN_PDDL
@@ -136,3 +137,50 @@ def test_feasible_agrees_with_the_planner(tmp_path, graph, exact):
             assert feasible(graph, heavy) == solvable, heavy
         else:
             assert solvable or not feasible(graph, heavy), heavy
+
+
+def _random_scene(rng: np.random.Generator) -> tuple[SceneGraph, dict[str, bool]]:
+    """A small scene with stacks on the table, maybe a held item and packed stacks."""
+    n = int(rng.integers(2, 7))
+    objs = [f"o{k}" for k in range(1, n + 1)]
+    heavy = {o: bool(rng.random() < 0.5) for o in objs}
+    heavy[objs[int(rng.integers(n))]] = True
+    slots = sum(heavy.values()) + int(rng.integers(0, 2))
+    support, slot, tops, free = {}, {}, [], list(range(1, slots + 1))
+    for o in objs:
+        roll = rng.random()
+        if roll < 0.15 and "hand" not in support.values():
+            support[o] = "hand"
+        elif roll < 0.3 and heavy[o] and free:
+            support[o], slot[o] = "box", free.pop(0)
+            tops.append(o)
+        elif roll < 0.6 and tops and not heavy[o] or (roll < 0.6 and tops and
+                                                      not any(support.get(t) == "box" for t in tops)):
+            below = tops.pop(int(rng.integers(len(tops))))
+            support[o] = below
+            tops.append(o)
+        else:
+            support[o] = "table"
+            tops.append(o)
+    return SceneGraph(support, slot, slots), heavy
+
+
+def test_fewest_actions_is_what_an_optimal_planner_finds(tmp_path, catalogue):
+    """The closed form of the wasted-actions yardstick against A* with LM-cut (optimal), on
+    every shipped scene and on random small ones."""
+    cases = [(load_scene(n).graph, {o: c in catalogue.heavy_classes
+                                     for o, c in load_scene(n).classes.items()}) for n in SHIPPED]
+    rng = np.random.default_rng(4)
+    cases += [_random_scene(rng) for _ in range(40)]
+    checked = 0
+    for k, (graph, heavy) in enumerate(cases):
+        fewest = fewest_actions(graph, heavy)
+        if fewest is None:
+            continue
+        hyp = {o: "sugar_box" if heavy[o] else "gelatin_box" for o in graph.objects}
+        path = tmp_path / f"p{k}.pddl"
+        path.write_text(problem_pddl(graph, hyp, HEAVY))
+        optimal = fd_wrapper.plan_inprocess(DOMAIN, path, search="astar(lmcut())")
+        assert fewest == len(optimal.actions), (graph, heavy, optimal.actions)
+        checked += 1
+    assert checked >= 30

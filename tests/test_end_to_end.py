@@ -12,7 +12,7 @@ def test_lesample_packs_a_scene_from_images_in_pybullet():
     record = run_episode(EpisodeConfig(scene="s1", entropy=0.3, sim="pybullet",
                                        perception="detector", seed=0),
                          on_event=lambda kind, data: events.append((kind, data)))
-    r = record["result"]
+    r = record.result
     assert r["success"] and r["items_packed"] == 8, r["arrangement_errors"]
     first_belief = next(data["belief"] for kind, data in events if kind == "belief")
     assert first_belief.provenance["perception"] == "detector"

@@ -68,3 +68,32 @@ def test_bad_arguments_are_refused():
         inject(BASE, 1.2)
     with pytest.raises(ValueError):
         inject(BASE, 0.5, "gaussian")
+
+
+def _wrong_top_share(probs: np.ndarray, truth: np.ndarray) -> float:
+    return float((probs.argmax(axis=1) != truth).mean())
+
+
+def test_swap_at_one_ranks_a_wrong_class_first_for_every_object():
+    truth = BASE.argmax(axis=1)
+    for target in (0.1, 0.4, 0.9):
+        probs = inject(BASE, target, "swap", seed=5, wrong_top=1.0)
+        assert _wrong_top_share(probs, truth) == 1.0
+        assert abs(belief_entropy(probs) - target) < 0.005
+
+
+def test_wrong_top_zero_reproduces_smooth_and_confuse_exactly():
+    for noise in ("smooth", "confuse", "calibrated"):
+        assert np.array_equal(inject(BASE, 0.5, noise, seed=9, wrong_top=0.0),
+                              inject(BASE, 0.5, noise, seed=9))
+    assert np.array_equal(inject(BASE, 0.5, "swap", seed=9, wrong_top=0.0),
+                          inject(BASE, 0.5, "smooth", seed=9))
+
+
+def test_swap_share_is_the_wrong_top_rate_at_every_entropy():
+    base = np.tile(BASE, (50, 1))  # 400 objects
+    truth = base.argmax(axis=1)
+    for eps in (0.1, 0.3, 0.5):
+        for target in (0.2, 0.6):
+            share = _wrong_top_share(inject(base, target, "swap", seed=2, wrong_top=eps), truth)
+            assert abs(share - eps) < 0.07  # binomial, n = 400: about 3 standard deviations

@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+from lesample.loop.record import RunRecord
 from lesample.loop.runner import EpisodeConfig, run_episode
 from lesample.core.scene import SHIPPED, load_scene
 
@@ -12,7 +13,7 @@ from lesample.core.scene import SHIPPED, load_scene
 @pytest.mark.parametrize("scene", SHIPPED)
 def test_loop_packs_every_item_validly(scene, entropy, catalogue):
     record = run_episode(EpisodeConfig(scene=scene, entropy=entropy, seed=3))
-    r = record["result"]
+    r = record.result
     assert r["success"] and r["arrangement_errors"] == []
     assert r["items_packed"] == r["items_total"] == 8
     picks = [s for s in r["trace"] if "valid" in s]
@@ -26,15 +27,16 @@ def test_loop_packs_every_item_validly(scene, entropy, catalogue):
 def test_a_run_record_says_how_to_reproduce_it():
     record = run_episode(EpisodeConfig(scene="s2", entropy=0.7, seed=11))
     again = run_episode(EpisodeConfig(scene="s2", entropy=0.7, seed=11))
-    assert record["seed"] == 11 and record["config"]["entropy"] == 0.7
-    assert {"python", "numpy", "fast-downward.translate"} <= set(record["versions"])
-    assert record["result"]["trace"] == again["result"]["trace"]
-    json.dumps(record)
+    assert record.seed == 11 and record.config["entropy"] == 0.7
+    assert {"python", "numpy", "fast-downward.translate"} <= set(record.versions)
+    assert record.result["trace"] == again.result["trace"]
+    data = json.loads(json.dumps(record.to_dict()))
+    assert RunRecord.from_dict(data, "run.json") == record  # the record round-trips
 
 
 def test_mistakes_grow_with_entropy_for_lesample():
     def mistakes(h):
-        return sum(run_episode(EpisodeConfig(scene="s1", entropy=h, seed=s))["result"]["mistakes"]
+        return sum(run_episode(EpisodeConfig(scene="s1", entropy=h, seed=s)).result["mistakes"]
                    for s in range(4))
 
     assert mistakes(0.1) < mistakes(0.9)
@@ -42,7 +44,7 @@ def test_mistakes_grow_with_entropy_for_lesample():
 
 def test_the_timeout_stops_an_episode():
     record = run_episode(EpisodeConfig(scene="s4", entropy=0.4, seed=1, timeout=25.0))
-    r = record["result"]
+    r = record.result
     assert r["timed_out"] and not r["success"] and r["stop_reason"] == "timeout"
     assert r["actions"] < 16
 
@@ -97,3 +99,37 @@ def test_a_robot_that_keeps_failing_ends_the_episode(catalogue):
     result = episode.run(lambda: planner.calls)
     assert result.stop_reason.startswith("stuck: 3 actions failed in a row")
     assert result.failed_actions == 3 and not result.success and not result.timed_out
+
+
+def _first_mistake_seed(recovery: str) -> tuple[int, dict]:
+    """The first seed whose episode makes exactly one mistake under swap noise."""
+    for seed in range(40):
+        record = run_episode(EpisodeConfig(scene="s1", entropy=0.3, noise="swap", seed=seed,
+                                           recovery=recovery, method="ffreplan"))
+        if record.result["mistakes"] == 1:
+            return seed, record.result
+    raise AssertionError("no episode with exactly one mistake")
+
+
+def test_put_back_costs_two_actions_per_failed_validate():
+    seed, held = _first_mistake_seed("hold")
+    put_back = run_episode(EpisodeConfig(scene="s1", entropy=0.3, noise="swap", seed=seed,
+                                         recovery="put-back", method="ffreplan")).result
+    assert put_back["mistakes"] == 1 and put_back["recoveries"] == 1 and put_back["success"]
+    assert put_back["actions"] >= held["actions"] + 2
+    recovery = [s for s in put_back["trace"] if s.get("recovery") == "put-back"]
+    assert len(recovery) == 1 and recovery[0]["action"].startswith("(put-down")
+    assert put_back["wasted_actions"] >= 2
+
+
+def test_no_mistake_wastes_no_action():
+    record = run_episode(EpisodeConfig(scene="s3", entropy=0.0, noise="smooth", seed=1))
+    r = record.result
+    assert r["success"] and r["mistakes"] == 0
+    assert r["fewest_actions"] == 16 and r["wasted_actions"] == 0
+
+
+def test_belief_space_methods_commit_to_no_hypothesis():
+    r = run_episode(EpisodeConfig(scene="s1", entropy=0.5, noise="swap", seed=2,
+                                  method="despot")).result
+    assert r["success"] and not r["validated"] and r["mistakes"] == 0

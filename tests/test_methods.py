@@ -28,18 +28,18 @@ METRICS = ("success", "items_packed", "items_total", "mistakes", "actions", "pla
 def test_every_method_packs_a_scene(name):
     record = run_episode(EpisodeConfig("s1", 0.3, method=name, noise="confuse", seed=3,
                                        timeout=900))
-    result = record["result"]
+    result = record.result
     assert set(METRICS) <= set(result)
     assert result["stop_reason"] == "goal reached in the belief"
     assert result["success"] and result["items_packed"] == result["items_total"] == 8
     assert result["actions"] >= 16  # 8 picks and 8 places at least
-    assert record["method"] == name and record["seed"] == 3 and "versions" in record
+    assert record.method == name and record.seed == 3 and record.versions
 
 
 @pytest.mark.parametrize("name", ["pomcp-er", "despot", "bpstream"])
 def test_seeded_methods_repeat_exactly(name):
     config = EpisodeConfig("s2", 0.5, method=name, noise="confuse", seed=11)
-    first, second = run_episode(config)["result"], run_episode(config)["result"]
+    first, second = run_episode(config).result, run_episode(config).result
     assert first["trace"] == second["trace"]
 
 
@@ -124,3 +124,19 @@ def test_bpstream_particle_filter():
     assert particles.weights.tolist() == [0.5, 0.0, 0.5, 0.0]
     particles.observe("w")  # no particle agreed: they all become the observed class
     assert particles.classes == ["w"] * 4 and particles.draw(np.random.default_rng(0)) == "w"
+
+
+def test_the_blind_rollout_reads_no_hidden_class(catalogue):
+    """Two simulated states that differ only in the classes of items not yet seen: the blind
+    rollout acts the same in both (the informed one prefers the heavy items)."""
+    graph = SceneGraph({"a": "table", "b": "table", "c": "table"}, {}, 2)
+    heavy_first = {"a": "pudding_box", "b": "sugar_box", "c": "gelatin_box"}
+    light_first = {"a": "sugar_box", "b": "pudding_box", "c": "gelatin_box"}
+    blind = PackingModel(catalogue.heavy_classes, rollout="blind")
+    informed = PackingModel(catalogue.heavy_classes, rollout="informed")
+    for seed in range(20):
+        acts = [blind.rollout_action(blind.state(graph, h), np.random.default_rng(seed))
+                for h in (heavy_first, light_first)]
+        assert acts[0] == acts[1]
+    assert {informed.rollout_action(informed.state(graph, heavy_first),
+                                    np.random.default_rng(s)).obj for s in range(20)} == {"b"}

@@ -160,7 +160,7 @@ def test_video_and_snapshot_are_written(tmp_path):
 @pytest.mark.slow
 def test_full_episode_packs_every_item_physically():
     record = run_episode(EpisodeConfig(scene="s1", entropy=0.1, sim="pybullet", timeout=300))
-    result = record["result"]
+    result = record.result
     assert result["success"], result["arrangement_errors"]
     assert result["items_packed"] == 8 and result["arrangement_errors"] == []
     assert result["robot_time"] > 0 and result["motion_time"] > 0

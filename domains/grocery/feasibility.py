@@ -6,10 +6,16 @@ unsolvable by exhausting the state space.
 
 from __future__ import annotations
 
+import itertools
 import math
-from typing import AbstractSet, Mapping
+from typing import TYPE_CHECKING, AbstractSet, Iterator, Mapping
 
 from lesample.core.scenegraph import SceneGraph
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from lesample.core.belief import Belief
 
 
 def feasible(graph: SceneGraph, heavy: Mapping[str, bool]) -> bool:
@@ -62,3 +68,31 @@ def most_probable_feasible(graph: SceneGraph, probs: Mapping[str, Mapping[str, f
     if not feasible(graph, heavy) or any(best[o][w][1] is None for o, w in heavy.items()):
         return None
     return {o: best[o][w][1] for o, w in heavy.items()}  # type: ignore[misc]
+
+
+MAX_DRAWS = 200  # weighted draws before falling back to the most probable hypotheses
+MAX_RANKED = 1000  # most probable hypotheses tried after the constrained argmax
+
+
+def hypotheses(belief: "Belief", heavy_classes: AbstractSet[str], mode: str,
+               rng: "np.random.Generator | None" = None) -> Iterator[dict[str, str]]:
+    """The hypotheses a method tries, in order; one function for ``lesample sample``,
+    LESAMPLE and FF-Replan.
+
+    ``argmax`` (FF-Replan): the most probable hypothesis whose goal is reachable, then the
+    most probable ones in order (should the planner still prove one unsolvable). ``sample``
+    (LESAMPLE): weighted draws, then the same as ``argmax``. Infeasible ones are left to the
+    caller to skip (``hypothesis_feasible``), so it can count them.
+    """
+    from lesample.core.belief import class_probs
+    from lesample.core.sampling import ranked, sample
+
+    if mode not in ("sample", "argmax"):
+        raise ValueError(f"unknown mode {mode!r} (known: sample, argmax)")
+    best = most_probable_feasible(belief.graph, class_probs(belief), heavy_classes)
+    fallback = itertools.chain([best] if best else [], itertools.islice(ranked(belief), MAX_RANKED))
+    if mode == "argmax":
+        return fallback
+    if rng is None:
+        raise ValueError("sampling needs a random generator")
+    return itertools.chain((sample(belief, rng) for _ in range(MAX_DRAWS)), fallback)

@@ -26,6 +26,7 @@ from lesample.domains.grocery import Action, apply, arrangement_errors, slot_nam
 from lesample.core.scenegraph import BOX, TABLE, SceneGraph
 
 R_PACK, R_GOAL, R_VIOLATION = 10.0, 100.0, -10.0
+ROLLOUTS = ("informed", "blind")
 DONE = Action("done", ())  # the only action once everything is packed (absorbing, reward 0)
 
 
@@ -53,9 +54,13 @@ class Step:
 class PackingModel:
     """The generative model G(s, a) -> (s', o, r) and the action sets, over one catalogue."""
 
-    def __init__(self, heavy_classes: AbstractSet[str], preferred: bool = True):
+    def __init__(self, heavy_classes: AbstractSet[str], preferred: bool = True,
+                 rollout: str = "informed"):
+        if rollout not in ROLLOUTS:
+            raise ValueError(f"unknown rollout {rollout!r} (known: {', '.join(ROLLOUTS)})")
         self.heavy_classes = heavy_classes
         self.preferred = preferred  # False: (nearly) every possible action, to measure the narrowing
+        self.rollout = rollout
 
     def state(self, graph: SceneGraph, hypothesis: Mapping[str, str]) -> PackingState:
         return PackingState(graph, tuple(sorted(hypothesis.items())))
@@ -108,11 +113,14 @@ class PackingModel:
 
     def rollout_action(self, state: PackingState, rng: np.random.Generator) -> Action:
         """The default policy: pack what is held if its weight allows, else put it down; with
-        an empty hand, pick a random clear item, heavy ones first while the floor has room."""
+        an empty hand, pick a random clear item. ``informed`` picks heavy ones first while the
+        floor has room, reading the simulated state's classes of items not yet seen; ``blind``
+        reads only what a robot would have observed (the held item's class)."""
         graph = state.graph
         options = self._preferred_actions(state)
-        if graph.held is not None:
-            return options[0]
+        if graph.held is not None or self.rollout == "blind":
+            return options[0] if graph.held is not None else \
+                options[int(rng.integers(len(options)))]
         heavy = [a for a in options if a != DONE and state.cls(a.obj) in self.heavy_classes]
         if heavy and graph.free_slots():
             options = heavy

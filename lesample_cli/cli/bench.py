@@ -10,6 +10,7 @@ import click
 from lesample.cli.common import (EXIT_CODES_EPILOG, fd_option, perception_option, sim_option,
                                  world_perception)
 from lesample.core.entropy import NOISE_MODELS
+from lesample.loop.episode import RECOVERIES
 from lesample.methods import METHODS
 
 
@@ -34,6 +35,12 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
 @click.option("--entropies", default=None, help="Comma-separated H values (overrides --preset).")
 @click.option("--noise", default="confuse", show_default=True,
               help=f"Comma-separated noise models ({', '.join(NOISE_MODELS)}) or 'all'.")
+@click.option("--wrong-top", "wrong_tops", default=None,
+              help="Comma-separated chances that an object's top two classes swap before "
+                   "entropy is added (each a condition of its own; default: the noise model's).")
+@click.option("--recovery", "recoveries", default="hold", show_default=True,
+              help="Comma-separated recoveries after a failed Validate (hold, put-back) or "
+                   "'all'.")
 @click.option("--runs", type=click.IntRange(min=1), default=5, show_default=True,
               help="Runs per method, scene, entropy and noise model.")
 @click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=900.0,
@@ -48,8 +55,8 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
 @click.option("--option", "options", multiple=True, metavar="METHOD.KEY=VALUE",
               help="A method budget, e.g. pomcp-er.iterations=100 (JSON value).")
 @click.option("-o", "--output", required=True, help="Results file (JSON lines), appended to.")
-def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, perception, fd,
-          workers, ray_address, options, output) -> None:
+def bench(methods, scenes, preset, entropies, noise, wrong_tops, recoveries, runs, timeout, sim,
+          perception, fd, workers, ray_address, options, output) -> None:
     """Run every method on every task of the protocol, each episode once.
 
     Each finished episode is appended at once to OUTPUT as one JSON line (the run record with
@@ -66,6 +73,8 @@ def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, percept
     protocol = ExperimentProtocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
                         planner=PlannerOptions(inprocess=fd == "inprocess"),
                         noises=_split(noise, list(NOISE_MODELS), "--noise"),
+                        wrong_tops=_fractions(wrong_tops, "--wrong-top") or (None,),
+                        recoveries=_split(recoveries, list(RECOVERIES), "--recovery"),
                         entropies=tuple(float(h) for h in _split(entropies)) or PRESETS[preset],
                         method_options=_method_options(options))
     if methods:
@@ -79,6 +88,19 @@ def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, percept
                f"running {len(todo)}", err=True)
     if todo:
         _run(protocol, todo, results, workers, ray_address)
+
+
+def _fractions(value: str | None, name: str) -> tuple[float, ...]:
+    out = []
+    for item in _split(value):
+        try:
+            number = float(item)
+        except ValueError:
+            raise click.BadParameter(f"{item!r} is not a number", param_hint=name) from None
+        if not 0.0 <= number <= 1.0:
+            raise click.BadParameter(f"{item!r} is not in [0, 1]", param_hint=name)
+        out.append(number)
+    return tuple(out)
 
 
 def _method_options(options: tuple[str, ...]) -> dict[str, dict]:

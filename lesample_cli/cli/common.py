@@ -33,7 +33,17 @@ noise_option = click.option("--noise", type=click.Choice(NOISE_MODELS), default=
                             show_default=True,
                             help="How entropy is added: smooth keeps the ranking, confuse moves "
                                  "mass to random wrong classes, calibrated draws the true class "
-                                 "from the belief.")
+                                 "from the belief, swap swaps the top two classes of a share "
+                                 "--wrong-top of the objects, then smooths.")
+wrong_top_option = click.option("--wrong-top", type=click.FloatRange(0.0, 1.0), default=None,
+                                help="The chance that an object's top two confidences swap "
+                                     "before entropy is added (default 0.5 for --noise swap, 0 "
+                                     "otherwise).")
+recovery_option = click.option("--recovery", type=click.Choice(["hold", "put-back"]),
+                               default="hold", show_default=True,
+                               help="After a failed Validate: hold keeps the item in the hand "
+                                    "and replans; put-back puts it down on free table first, "
+                                    "as the paper's authors did (it must be picked again).")
 seed_option = click.option("--seed", type=int, default=0, show_default=True,
                            help="Seed of every random choice.")
 

@@ -7,8 +7,9 @@ from rich.console import Console
 
 from lesample import errors
 from lesample.cli.common import (EXIT_CODES_EPILOG, entropy_option, fd_option, method_option,
-                                 noise_option, perception_option, seed_option, sim_option,
-                                 view_options, world_options, world_perception)
+                                 noise_option, perception_option, recovery_option, seed_option,
+                                 sim_option, view_options, world_options, world_perception,
+                                 wrong_top_option)
 from lesample.fileio import dump_json, write_text
 from lesample.loop.planning import PlannerOptions
 
@@ -18,6 +19,8 @@ from lesample.loop.planning import PlannerOptions
 @entropy_option()
 @method_option()
 @noise_option
+@wrong_top_option
+@recovery_option
 @seed_option
 @sim_option("pybullet")
 @perception_option(None)
@@ -31,7 +34,8 @@ from lesample.loop.planning import PlannerOptions
 @fd_option
 @view_options
 @click.option("--quiet", "-q", is_flag=True, help="Only the summary.")
-def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: str,
+def loop(scene: str, entropy: float, method: str, noise: str, wrong_top: float | None,
+         recovery: str, seed: int, sim: str,
          perception: str | None, timeout: float, json_out: str | None, search: str | None,
          alias: str | None, driver: str | None, fd: str, gui: bool, record: str | None,
          snapshot: str | None, quiet: bool) -> None:
@@ -49,6 +53,7 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
     perception = world_perception(sim, perception)
     sim_options = world_options(sim, gui=gui, record=record, snapshot=snapshot, seed=seed)
     config = EpisodeConfig(scene=scene, entropy=entropy, method=method, noise=noise, seed=seed,
+                           wrong_top=wrong_top, recovery=recovery,
                            sim=sim, perception=perception, timeout=timeout,
                            planner=PlannerOptions(search=search, alias=alias, driver=driver,
                                                   inprocess=fd == "inprocess"),
@@ -61,7 +66,7 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
         with LoopView(console, title) as view:
             record_ = run_episode(config, on_event=view)
     if json_out:
-        write_text(json_out, dump_json(record_))
+        write_text(json_out, dump_json(record_.to_dict()))
     Console().print(summary_table(record_))
-    if not record_["result"]["success"]:
+    if not record_.succeeded:
         click.get_current_context().exit(errors.GOAL_NOT_REACHED)

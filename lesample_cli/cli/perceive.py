@@ -7,7 +7,7 @@ import click
 from lesample.core.belief import dump_belief
 from lesample.core.catalogue import default_catalogue
 from lesample.cli.common import (EXIT_CODES_EPILOG, entropy_option, noise_option,
-                                     output_option, seed_option)
+                                 output_option, seed_option, wrong_top_option)
 from lesample.fileio import write_text
 from lesample.loop.perception import belief_from_detections
 from lesample.core.scene import load_scene
@@ -21,10 +21,11 @@ from lesample.core.scene import load_scene
               help="Detector weights for IMAGE (default: the shipped ones).")
 @entropy_option()
 @noise_option
+@wrong_top_option
 @seed_option
 @output_option()
 def perceive(image: str | None, scene_path: str | None, weights: str | None, entropy: float,
-             noise: str, seed: int, output: str) -> None:
+             noise: str, wrong_top: float | None, seed: int, output: str) -> None:
     """Perceive a scene and write the belief over scene graphs as JSON.
 
     With IMAGE (a PNG written by ``lesample capture``, with its .npz sidecar next to it) the
@@ -45,7 +46,8 @@ def perceive(image: str | None, scene_path: str | None, weights: str | None, ent
     if image is not None:
         from lesample.detector.pipeline import belief_from_image
 
-        write_text(output, dump_belief(belief_from_image(image, entropy, noise, seed, weights)))
+        write_text(output, dump_belief(belief_from_image(image, entropy, noise, seed, weights,
+                                                         wrong_top=wrong_top)))
         return
     from lesample.sim.synthetic import SyntheticDetector
 
@@ -53,5 +55,5 @@ def perceive(image: str | None, scene_path: str | None, weights: str | None, ent
     scene = load_scene(scene_path, catalogue)
     detections = SyntheticDetector(catalogue).detect(scene)
     belief = belief_from_detections(detections, catalogue, scene.box_slots, entropy, noise, seed,
-                                    {"perception": "synthetic", "scene": scene.name})
+                                    {"perception": "synthetic", "scene": scene.name}, wrong_top)
     write_text(output, dump_belief(belief))

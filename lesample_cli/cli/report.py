@@ -28,7 +28,7 @@ def report(results: str, output: str, command: str | None, no_figures: bool) -> 
     from lesample.report.document import document
     from lesample.report.tables import rows
 
-    records = ResultsFile(results).load()
+    records = ResultsFile(results).runs()
     if not rows(records):
         raise FormatError("no finished episodes", source=results)
     out = Path(output)

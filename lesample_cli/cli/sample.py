@@ -11,9 +11,7 @@ from lesample.cli.common import EXIT_CODES_EPILOG, output_option, seed_option
 from lesample.errors import NoPlanError
 from lesample.fileio import display_name, write_text
 from lesample.domains.grocery import hypothesis_feasible, problem_pddl
-from lesample.core.sampling import ranked, sample as draw
-
-MAX_DRAWS = 1000
+from lesample.domains.grocery.feasibility import hypotheses
 
 
 @click.command(epilog=EXIT_CODES_EPILOG)
@@ -36,14 +34,10 @@ def sample(belief_path: str, output: str, seed: int, mode: str) -> None:
     catalogue = default_catalogue()
     belief = load_belief(belief_path, catalogue)
     heavy = catalogue.heavy_classes
-    rng = np.random.default_rng(seed)
-    # ranked() starts with the argmax and goes on to the next most probable hypotheses.
-    candidates = ranked(belief) if mode == "argmax" else (draw(belief, rng) for _ in range(MAX_DRAWS))
-    for k, hypothesis in enumerate(candidates):
-        if k >= MAX_DRAWS:
-            break
+    # the same candidates, in the same order, as LESAMPLE (sample) and FF-Replan (argmax)
+    candidates = hypotheses(belief, heavy, mode, np.random.default_rng(seed))
+    for hypothesis in candidates:
         if hypothesis_feasible(belief.graph, hypothesis, heavy):
             write_text(output, problem_pddl(belief.graph, hypothesis, heavy))
             return
-    raise NoPlanError(f"no hypothesis with a reachable goal in {MAX_DRAWS} draws",
-                      source=display_name(belief_path))
+    raise NoPlanError("no hypothesis with a reachable goal", source=display_name(belief_path))

@@ -10,6 +10,7 @@ from rich.live import Live
 from rich.table import Table
 
 from lesample.core.belief import Belief
+from lesample.loop.record import RunRecord
 
 
 def belief_table(belief: Belief, hypothesis: dict[str, str] | None = None) -> Table:
@@ -91,10 +92,10 @@ class LoopView:
         return Group(*parts)
 
 
-def summary_table(record: dict[str, Any]) -> Table:
-    r = record["result"]
-    table = Table(title=f"{record['method']} on {record['scene']}  H = {record['entropy']}  "
-                        f"seed {record['seed']}")
+def summary_table(record: RunRecord) -> Table:
+    r = record.result
+    table = Table(title=f"{record.method} on {record.scene}  H = {record.entropy}  "
+                        f"seed {record.seed}")
     table.add_column("metric")
     table.add_column("value", justify="right")
     rows = [("success", "yes" if r["success"] else "no"),

@@ -18,6 +18,16 @@ solves for one global strength so that the belief's H equals the target (within 
 * ``calibrated``: the ``smooth`` distribution, whose top class is then swapped with a class drawn
   from that same distribution. If the base top class is the true one, the true class is
   distributed exactly as the belief says (a calibrated detector); entropy is unchanged by a swap.
+* ``swap``: the noise of the paper's authors' own experiment (``shared/reference/AUTHORS.md``):
+  per object, with probability ``wrong_top`` (default 0.5) the detector's top two confidences
+  trade places, so a wrong class carries the top confidence; then ``smooth`` brings the belief
+  to the target H without changing any ranking. The share of objects whose top class is
+  wrong is then ``wrong_top`` at every H.
+
+``wrong_top`` (eps in [0, 1]) is a knob for every model: before injection, each object's top two
+confidences swap with probability eps (drawn from a stream of its own, so eps = 0 leaves every
+other draw, and so the belief, exactly as without it). With ``smooth`` and ``swap`` the wrong-top
+share is eps; the other models add their own.
 
 None of them reads the true class: they see only the base confidences.
 """
@@ -26,7 +36,8 @@ from __future__ import annotations
 
 import numpy as np
 
-NOISE_MODELS = ("smooth", "confuse", "calibrated")
+NOISE_MODELS = ("smooth", "confuse", "calibrated", "swap")
+SWAP_DEFAULT = 0.5  # the authors' "half the time the top two classes swap"
 TOL = 1e-4  # |H - target| after injection; the issue asks for 0.005
 
 
@@ -126,16 +137,36 @@ def _calibrated(base: np.ndarray, target: float, rng: np.random.Generator) -> np
     return probs
 
 
-def inject(base: np.ndarray, target: float, noise: str = "smooth", seed: int = 0) -> np.ndarray:
-    """A belief whose Eq. 1 entropy is ``target``, made from base confidences (N x |C|)."""
+def swap_top_two(base: np.ndarray, share: float, seed: int) -> np.ndarray:
+    """Each row's two largest entries trade places with probability ``share`` (its own seeded
+    stream: the injection's draws are the same whatever the share)."""
+    probs = np.array(base, dtype=float)
+    if share <= 0 or probs.shape[1] < 2:
+        return probs
+    rng = np.random.default_rng([seed, 0x5A4B])
+    flips = rng.random(len(probs)) < share
+    for i in np.flatnonzero(flips):
+        first, second = np.argsort(-probs[i], kind="stable")[:2]
+        probs[i, [first, second]] = probs[i, [second, first]]
+    return probs
+
+
+def inject(base: np.ndarray, target: float, noise: str = "smooth", seed: int = 0,
+           wrong_top: float | None = None) -> np.ndarray:
+    """A belief whose Eq. 1 entropy is ``target``, made from base confidences (N x |C|);
+    ``wrong_top`` is the chance that an object's top two classes swap first (default: 0.5
+    for ``swap``, 0 for the others)."""
     if noise not in NOISE_MODELS:
         raise ValueError(f"unknown noise model {noise!r} (known: {', '.join(NOISE_MODELS)})")
     if not 0.0 <= target <= 1.0:
         raise ValueError(f"entropy must be in [0, 1], got {target}")
+    share = (SWAP_DEFAULT if noise == "swap" else 0.0) if wrong_top is None else wrong_top
+    if not 0.0 <= share <= 1.0:
+        raise ValueError(f"wrong_top must be in [0, 1], got {share}")
     base = np.asarray(base, dtype=float)
-    base = base / base.sum(axis=1, keepdims=True)
+    base = swap_top_two(base / base.sum(axis=1, keepdims=True), share, seed)
     rng = np.random.default_rng(seed)
-    if noise == "smooth":
+    if noise in ("smooth", "swap"):
         probs = _smooth(base, target)
     elif noise == "confuse":
         probs = _confuse(base, target, rng)

@@ -18,7 +18,8 @@ MIN_SIDE = 64  # pixels: a smaller image cannot show the table
 
 
 def belief_from_image(image: str, entropy: float, noise: str, seed: int,
-                      weights: str | None = None, catalogue: Catalogue | None = None) -> Belief:
+                      weights: str | None = None, catalogue: Catalogue | None = None,
+                      wrong_top: float | None = None) -> Belief:
     catalogue = catalogue or default_catalogue()
     detector = ImageDetector(catalogue, weights)
     frame, box_slots = load_frame(image)
@@ -33,4 +34,4 @@ def belief_from_image(image: str, entropy: float, noise: str, seed: int,
                   "sidecar": sidecar_path(image).name,
                   "weights": str(weights) if weights else "shipped"}
     return belief_from_detections(detections, catalogue, box_slots, entropy, noise, seed,
-                                  provenance)
+                                  provenance, wrong_top)

@@ -6,6 +6,7 @@ everything but the method, so every method meets the same beliefs (common random
 
 from __future__ import annotations
 
+import itertools
 import zlib
 from dataclasses import dataclass, field
 from typing import Any, Iterable
@@ -13,7 +14,8 @@ from typing import Any, Iterable
 from lesample.loop.planning import PlannerOptions
 from lesample.loop.world import simulator_options
 from lesample.methods import PAPER_METHODS
-from lesample.loop.runner import RECORD_FORMAT, RECORD_VERSION, EpisodeConfig
+from lesample.loop.record import RunRecord
+from lesample.loop.runner import EpisodeConfig
 from lesample.core.scene import SHIPPED
 
 PRESETS = {"table1": (0.3, 0.4, 0.5),  # Table I, Figs. 5-7: "H values between 0.3 and 0.5"
@@ -29,10 +31,15 @@ class EpisodeSpec:
     noise: str
     run: int
     seed: int
+    wrong_top: float | None = None
+    recovery: str = "hold"
 
     @property
     def key(self) -> str:
-        return f"{self.method}|{self.scene}|{self.entropy:g}|{self.noise}|{self.run}|{self.seed}"
+        """Unique in a results file; the defaults leave the key as it was before they existed."""
+        noise = self.noise if self.wrong_top is None else f"{self.noise}+wt{self.wrong_top:g}"
+        key = f"{self.method}|{self.scene}|{self.entropy:g}|{noise}|{self.run}|{self.seed}"
+        return key if self.recovery == "hold" else f"{key}|{self.recovery}"
 
 
 @dataclass
@@ -41,6 +48,8 @@ class ExperimentProtocol:
     scenes: tuple[str, ...] = SHIPPED
     entropies: tuple[float, ...] = PRESETS["sweep"]
     noises: tuple[str, ...] = ("confuse",)
+    wrong_tops: tuple[float | None, ...] = (None,)  # None: the noise model's own default
+    recoveries: tuple[str, ...] = ("hold",)
     runs: int = PAPER_RUNS
     timeout: float = 900.0
     sim: str = "symbolic"
@@ -49,21 +58,23 @@ class ExperimentProtocol:
     method_options: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def episodes(self) -> list[EpisodeSpec]:
-        """Grouped by task, so that a partial run has every method on the same tasks."""
+        """Grouped by task, so that a partial run has every method on the same tasks. A task's
+        seed does not depend on the method, the wrong-top share or the recovery, so those
+        comparisons are paired (common random numbers)."""
         specs = []
-        for noise in self.noises:
-            for entropy in self.entropies:
-                for scene in self.scenes:
-                    for run in range(self.runs):
-                        seed = task_seed(scene, entropy, noise, run)
-                        specs += [EpisodeSpec(m, scene, entropy, noise, run, seed)
-                                  for m in self.methods]
+        for noise, eps, recovery, entropy, scene, run in itertools.product(
+                self.noises, self.wrong_tops, self.recoveries, self.entropies, self.scenes,
+                range(self.runs)):
+            seed = task_seed(scene, entropy, noise, run)
+            specs += [EpisodeSpec(m, scene, entropy, noise, run, seed, eps, recovery)
+                      for m in self.methods]
         return specs
 
     def config(self, spec: EpisodeSpec) -> EpisodeConfig:
         sim_options = simulator_options(self.sim, seed=spec.seed)
         return EpisodeConfig(scene=spec.scene, entropy=spec.entropy, method=spec.method,
-                             noise=spec.noise, seed=spec.seed, sim=self.sim,
+                             noise=spec.noise, seed=spec.seed, wrong_top=spec.wrong_top,
+                             recovery=spec.recovery, sim=self.sim,
                              perception=self.perception, timeout=self.timeout,
                              planner=self.planner, sim_options=sim_options,
                              method_options=dict(self.method_options.get(spec.method, {})))
@@ -75,20 +86,21 @@ def task_seed(scene: str, entropy: float, noise: str, run: int) -> int:
 
 
 def run_spec(protocol: ExperimentProtocol, spec: EpisodeSpec) -> dict[str, Any]:
-    """Run one episode and return its record with the bench key; an error becomes a record
-    too (so a rerun does not repeat it), with ``error`` set and no result."""
+    """Run one episode and return its record (as the results file holds it) with the bench
+    key; an error becomes a record too (so a rerun does not repeat it), with ``error`` set and
+    no result."""
     from lesample.loop.runner import run_episode
 
     config = protocol.config(spec)
     try:
         record = run_episode(config)
     except Exception as err:  # noqa: BLE001 - recorded, reported, never silently dropped
-        record = {"format": RECORD_FORMAT, "version": RECORD_VERSION, "method": spec.method,
-                  "scene": spec.scene, "entropy": spec.entropy, "noise": spec.noise,
-                  "seed": spec.seed, "result": None, "config": config.to_dict(),
-                  "error": f"{type(err).__name__}: {err}"}
-    record.update(run=spec.run, key=spec.key)
-    return record
+        record = RunRecord(method=spec.method, scene=spec.scene, entropy=spec.entropy,
+                           noise=spec.noise, seed=spec.seed, wrong_top=spec.wrong_top,
+                           recovery=spec.recovery, sim=config.sim, perception=config.perception,
+                           config=config.to_dict(), error=f"{type(err).__name__}: {err}")
+    record.run, record.key = spec.run, spec.key
+    return record.to_dict()
 
 
 def pending(protocol: ExperimentProtocol, done: Iterable[str]) -> list[EpisodeSpec]:

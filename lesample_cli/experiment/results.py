@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from lesample.errors import FileError, FormatError
+from lesample.loop.record import RunRecord
 
 
 class ResultsFile:
@@ -21,6 +22,9 @@ class ResultsFile:
     def load(self, repair: bool = False) -> list[dict[str, Any]]:
         """The records so far. A torn last line (an interrupted write) is ignored, and with
         ``repair`` (only the writer may) cut off the file, so the next append starts clean."""
+        return [record for _, record in self._numbered(repair)]
+
+    def _numbered(self, repair: bool = False) -> list[tuple[int, dict[str, Any]]]:
         if not self.path.exists():
             return []
         try:
@@ -43,8 +47,19 @@ class ResultsFile:
             if not isinstance(record, dict) or "key" not in record:
                 raise FormatError(f"line {number}: not a bench record (no 'key')",
                                   source=str(self.path))
-            records.append(record)
+            records.append((number, record))
         return records
+
+    def runs(self) -> list[RunRecord]:
+        """The records as run records, each checked; a bad one is refused with its line."""
+        out = []
+        for number, record in self._numbered():
+            try:
+                out.append(RunRecord.from_dict(record, str(self.path)))
+            except FormatError as err:
+                message = str(err).removeprefix(f"{self.path}: ")
+                raise FormatError(f"line {number}: {message}", source=str(self.path)) from None
+        return out
 
     def done(self) -> set[str]:
         """The keys already run; repairs a torn last line."""

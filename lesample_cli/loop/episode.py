@@ -4,7 +4,10 @@ The orchestrator owns the belief and the clock; the method decides, the executor
 detector perceives. Validate (Section IV) compares the class seen in the hand after a pick
 with the class the hypothesis gave that object. Every observed class collapses the belief
 (even a valid one, so a later replan cannot forget it); a failed Validate discards the rest
-of the plan. The episode ends when the belief's own scene graph has every object packed, or
+of the plan, and the recovery decides what happens to the item in the hand: ``hold`` keeps
+it there for the next plan, ``put-back`` (the paper's authors' recovery) puts it down on the
+table first, so it must be picked again. A method whose decisions carry no hypothesis (the
+belief-space searches) is never validated, so it makes no mistakes in this sense. The episode ends when the belief's own scene graph has every object packed, or
 on the timeout; success is then judged by the world on its ground truth.
 """
 
@@ -18,13 +21,14 @@ from lesample.core.belief import Belief
 from lesample.core.catalogue import Catalogue
 from lesample.errors import LesampleError
 from lesample.loop.execution import validate
-from lesample.domains.grocery import goal_reached
+from lesample.domains.grocery import Action, goal_reached
 from lesample.methods import Method
 from lesample.loop.perception import Detector, belief_from_detections
 from lesample.core.scenegraph import TABLE, SceneGraph
 from lesample.loop.world import Executor, Observation
 
 Event = Callable[[str, dict[str, Any]], None]
+RECOVERIES = ("hold", "put-back")
 
 
 @dataclass
@@ -33,6 +37,7 @@ class PerceptionSettings:
     noise: str
     seed: int
     box_slots: int
+    wrong_top: float | None = None  # the chance an object's top two classes swap (entropy.py)
 
 
 @dataclass
@@ -41,6 +46,13 @@ class EpisodeResult:
     items_packed: int = 0
     items_total: int = 0
     mistakes: int = 0  # Validate returned False
+    validated: bool = False  # some decision carried a hypothesis to validate against
+    recoveries: int = 0  # put-downs the put-back recovery made
+    put_downs: int = 0  # put-down actions carried out (each one forced by an earlier pick)
+    # the fewest actions that pack the true scene, and how many more this episode took (set
+    # by whoever knows the truth: runner.py; None where no closed form applies)
+    fewest_actions: int | None = None
+    wasted_actions: int | None = None
     actions: int = 0  # actions attempted on the robot
     failed_actions: int = 0  # actions the world could not carry out
     plan_calls: int = 0
@@ -78,7 +90,11 @@ def _visible(graph: SceneGraph, known: set[str]) -> SceneGraph:
 class Episode:
     def __init__(self, world: Executor, detector: Detector, method: Method,
                  catalogue: Catalogue, perception: PerceptionSettings, timeout: float = 900.0,
-                 on_event: Event | None = None, max_failures: int = 5):
+                 on_event: Event | None = None, max_failures: int = 5,
+                 recovery: str = "hold"):
+        if recovery not in RECOVERIES:
+            raise ValueError(f"unknown recovery {recovery!r} (known: {', '.join(RECOVERIES)})")
+        self.recovery = recovery
         self.world, self.detector, self.method = world, detector, method
         self.catalogue, self.perception, self.timeout = catalogue, perception, timeout
         self.max_failures = max_failures  # failed actions in a row before giving up
@@ -99,7 +115,7 @@ class Episode:
         seed = p.seed + 7919 * self._looks
         self._looks += 1
         new = belief_from_detections(fresh, self.catalogue, p.box_slots, p.entropy, p.noise,
-                                     seed, {"perception": self.detector.name})
+                                     seed, {"perception": self.detector.name}, p.wrong_top)
         if belief is None:
             return new
         for obj in new.objects:
@@ -149,6 +165,7 @@ class Episode:
                 break
             r.planning_time += time.perf_counter() - tick
             r.decisions += 1
+            r.validated = r.validated or decision.hypothesis is not None
             self.emit("plan", {"decision": decision, "belief": belief})
             belief = self._act(belief, decision)
             belief = self.perceive(belief)
@@ -185,17 +202,41 @@ class Episode:
             valid = validate(decision.hypothesis, action, obs)
             if action.is_pick and obs.picked_class is not None:
                 belief = belief.collapse(action.obj, obs.picked_class)
-                step.update(observed=obs.picked_class, expected=decision.hypothesis.get(action.obj),
+                step.update(observed=obs.picked_class, expected=(decision.hypothesis or {}).get(action.obj),
                             valid=valid)
             self.method.update(belief, action, obs)
             r.trace.append(step)
             self.emit("action", {"action": action, "observation": obs, "valid": valid,
                                  "belief": belief})
+            if action.name == "put-down":
+                r.put_downs += 1
             if not valid:
                 r.mistakes += 1
+                if self.recovery == "put-back":
+                    belief = self._put_back(belief, action)
                 break
             if decision.commit is not None and k + 1 >= decision.commit:
                 break
             if self._elapsed() >= self.timeout:
                 break
         return belief
+
+    def _put_back(self, belief: Belief, pick: Action) -> Belief:
+        """The put-back recovery: the mistaken item goes down on free table."""
+        r = self.result
+        action = Action("put-down", (pick.obj,))
+        obs = self.world.execute(action)
+        belief = self._observe(belief, obs)
+        step = {"action": str(action), "success": obs.success, "recovery": "put-back"}
+        if obs.success:
+            r.recoveries += 1
+            r.put_downs += 1
+            self.method.update(belief, action, obs)
+        else:
+            r.failed_actions += 1
+            step["failure"] = obs.failure
+        r.trace.append(step)
+        self.emit("action" if obs.success else "failure",
+                  {"action": action, "observation": obs, "valid": True, "belief": belief})
+        return belief
+ 

@@ -56,16 +56,19 @@ def detector(name: str) -> Callable[..., Detector]:
 
 def belief_from_detections(detections: Sequence[Detection], catalogue: Catalogue,
                            box_slots: int, entropy: float, noise: str, seed: int,
-                           provenance: dict[str, Any] | None = None) -> Belief:
+                           provenance: dict[str, Any] | None = None,
+                           wrong_top: float | None = None) -> Belief:
     """Normalise the confidences, inject entropy until Eq. 1 gives ``entropy``, and attach
     the perceived structure."""
     base = np.array([d.confidences for d in detections], dtype=float).reshape(
         -1, len(catalogue.names))
-    probs = inject(base, entropy, noise, seed) if len(detections) else base
+    probs = inject(base, entropy, noise, seed, wrong_top) if len(detections) else base
     objects = tuple(ObjectBelief(d.id, tuple(float(p) for p in row), d.pose)
                     for d, row in zip(detections, probs))
     graph = SceneGraph({d.id: d.support for d in detections},
                        {d.id: d.slot for d in detections if d.support == BOX and d.slot},
                        box_slots)
     meta = {"target_entropy": entropy, "noise": noise, "seed": seed, **(provenance or {})}
+    if wrong_top is not None:
+        meta["wrong_top"] = wrong_top
     return Belief(catalogue.names, objects, graph, meta)

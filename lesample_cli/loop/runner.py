@@ -9,15 +9,15 @@ import numpy as np
 
 import lesample
 from lesample.core.catalogue import default_catalogue
+from lesample.domains.grocery.optimal import fewest_actions
 from lesample.loop.episode import Episode, Event, PerceptionSettings
+from lesample.loop.record import RunRecord
 from lesample.methods import MethodContext, method
 from lesample.loop.perception import detector
 from lesample.loop.planning import PlannerOptions, TaskPlanner
 from lesample.core.scene import load_scene, resolve
 from lesample.versions import versions
 from lesample.loop.world import simulator
-
-RECORD_FORMAT, RECORD_VERSION = "lesample-run", 1
 
 
 @dataclass
@@ -27,6 +27,8 @@ class EpisodeConfig:
     method: str = "lesample"
     noise: str = "confuse"
     seed: int = 0
+    wrong_top: float | None = None  # the noise's chance of a swapped top class (core/entropy.py)
+    recovery: str = "hold"  # after a failed Validate: "hold" or "put-back" (loop/episode.py)
     sim: str = "symbolic"
     perception: str = "synthetic"
     timeout: float = 900.0
@@ -39,7 +41,7 @@ class EpisodeConfig:
         return asdict(self)
 
 
-def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> dict[str, Any]:
+def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> RunRecord:
     """Run one episode and return its record: result, configuration, seed and versions."""
     catalogue = default_catalogue()
     scene = load_scene(config.scene, catalogue)
@@ -52,15 +54,20 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> dict[st
         episode = Episode(world, detector(config.perception)(), method(config.method)(ctx),
                           catalogue,
                           PerceptionSettings(config.entropy, config.noise, int(perception_seed),
-                                             scene.box_slots),
+                                             scene.box_slots, config.wrong_top),
+                          recovery=config.recovery,
                           timeout=config.timeout, on_event=on_event,
                           max_failures=config.max_failures)
         result = episode.run(lambda: planner.calls)
+        heavy = {o: catalogue.is_heavy(c) for o, c in scene.classes.items()}
+        result.fewest_actions = fewest_actions(scene.graph, heavy)
+        if result.fewest_actions is not None:
+            result.wasted_actions = result.actions - result.fewest_actions
     finally:
         planner.close()
         world.close()
-    return {"format": RECORD_FORMAT, "version": RECORD_VERSION, "lesample": lesample.__version__,
-            "scene": scene.name, "scene_path": resolve(config.scene), "method": config.method,
-            "entropy": config.entropy, "noise": config.noise, "seed": config.seed,
-            "sim": config.sim, "perception": config.perception,
-            "result": result.to_dict(), "config": config.to_dict(), "versions": versions()}
+    return RunRecord(method=config.method, scene=scene.name, entropy=config.entropy,
+                     noise=config.noise, seed=config.seed, wrong_top=config.wrong_top,
+                     recovery=config.recovery, sim=config.sim, perception=config.perception,
+                     result=result.to_dict(), config=config.to_dict(), versions=versions(),
+                     lesample=lesample.__version__, scene_path=resolve(config.scene))

@@ -26,7 +26,9 @@ class MethodContext:
 
 @dataclass(frozen=True)
 class Decision:
-    hypothesis: dict[str, str]
+    # the scene graph the actions were planned for, which Validate checks picks against; None
+    # for a method that plans in belief space and so commits to no hypothesis
+    hypothesis: dict[str, str] | None
     actions: list[Action]
     commit: int | None = None  # execute at most this many actions, then decide again
     rejected: int = 0  # hypotheses drawn and found infeasible before this one
@@ -41,8 +43,7 @@ class Method(Protocol):
 
 
 def plan_first_solvable(ctx: MethodContext, belief: Belief,
-                        hypotheses: Iterable[dict[str, str]], limit: int,
-                        commit: int | None = None) -> Decision:
+                        hypotheses: Iterable[dict[str, str]], commit: int | None = None) -> Decision:
     """Plan for the first of ``hypotheses`` whose goal is reachable.
 
     Infeasible hypotheses (more heavy items than box slots, or light items with nothing to
@@ -51,8 +52,6 @@ def plan_first_solvable(ctx: MethodContext, belief: Belief,
     """
     rejected = 0
     for hypothesis in hypotheses:
-        if rejected >= limit:
-            break
         if not hypothesis_feasible(belief.graph, hypothesis, ctx.catalogue.heavy_classes):
             rejected += 1
             continue

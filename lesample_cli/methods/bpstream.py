@@ -17,6 +17,7 @@ import numpy as np
 
 from lesample.core.belief import Belief
 from lesample.domains.grocery import Action
+from lesample.domains.grocery.feasibility import MAX_RANKED
 from lesample.methods.base import Decision, MethodContext, plan_first_solvable
 from lesample.core.sampling import Hypothesis, ranked
 from lesample.loop.world import Observation
@@ -73,8 +74,9 @@ class BPStream:
         solvable hypotheses are tried (as LESAMPLE does)."""
         self._sync(belief)
         draws = int(self.options["draws"])
-        hypotheses = itertools.chain((self._draw(belief) for _ in range(draws)), ranked(belief))
-        return plan_first_solvable(self.ctx, belief, hypotheses, limit=draws + 1000, commit=1)
+        hypotheses = itertools.chain((self._draw(belief) for _ in range(draws)),
+                                     itertools.islice(ranked(belief), MAX_RANKED))
+        return plan_first_solvable(self.ctx, belief, hypotheses, commit=1)
 
     def update(self, belief: Belief, action: Action, observation: Observation) -> None:
         """The particle filter's update on the class seen in the hand."""

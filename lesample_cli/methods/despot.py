@@ -36,7 +36,8 @@ from lesample.methods.particles import ParticleSet
 from lesample.loop.world import Observation
 
 DEFAULTS = {"scenarios": 3, "iterations": 10, "depth": 10, "discount": 1.0,
-            "regularisation": 0.1, "xi": 0.95, "time_limit": 60.0, "preferred": True}
+            "regularisation": 0.1, "xi": 0.95, "time_limit": 60.0, "preferred": True,
+            "rollout": "informed"}  # informed reads the simulated state's hidden classes; blind not
 
 
 @dataclass
@@ -57,7 +58,8 @@ class DESPOT:
     def __init__(self, ctx: MethodContext):
         self.ctx = ctx
         self.options = {**DEFAULTS, **ctx.options}
-        self.model = PackingModel(ctx.catalogue.heavy_classes, bool(self.options["preferred"]))
+        self.model = PackingModel(ctx.catalogue.heavy_classes, bool(self.options["preferred"]),
+                                  str(self.options["rollout"]))
         self.particles = ParticleSet(int(self.options["scenarios"]), ctx.rng)
         self.searches: list[tuple[int, float]] = []  # (trials, seconds) per decision
 
@@ -71,7 +73,7 @@ class DESPOT:
         if not root.children:
             self._expand(root)
         best = max(root.children, key=lambda a: self._q(root, a, "lower"))
-        return Decision(self.particles.mode(belief), [best], commit=1)
+        return Decision(None, [best], commit=1)  # no hypothesis: nothing to validate
 
     def _search(self, root: _Node) -> tuple[int, float]:
         start, trials = time.perf_counter(), 0

@@ -3,13 +3,11 @@ to its most probable class, plan with Fast Downward, replan when Validate fails.
 
 from __future__ import annotations
 
-import itertools
-
-from lesample.core.belief import Belief, class_probs
-from lesample.domains.grocery import Action, most_probable_feasible
-from lesample.methods.base import Decision, MethodContext, plan_first_solvable
-from lesample.core.sampling import ranked
+from lesample.core.belief import Belief
+from lesample.domains.grocery import Action
+from lesample.domains.grocery.feasibility import hypotheses
 from lesample.loop.world import Observation
+from lesample.methods.base import Decision, MethodContext, plan_first_solvable
 
 
 class FFReplan:
@@ -22,10 +20,8 @@ class FFReplan:
         """The most probable joint hypothesis whose goal is reachable: the argmax when it is
         (the paper's argmax alone can put more heavy items than slots), then, should the
         planner still prove it unsolvable, the next most probable ones."""
-        first = most_probable_feasible(belief.graph, class_probs(belief),
-                                       self.ctx.catalogue.heavy_classes)
-        candidates = itertools.chain([first] if first else [], ranked(belief))
-        return plan_first_solvable(self.ctx, belief, candidates, limit=1000)
+        candidates = hypotheses(belief, self.ctx.catalogue.heavy_classes, "argmax")
+        return plan_first_solvable(self.ctx, belief, candidates)
 
     def update(self, belief: Belief, action: Action, observation: Observation) -> None:
         """Nothing: the re-determinised belief already holds the observation."""

@@ -3,15 +3,11 @@ Downward, execute until Validate fails, then update the belief and do it again."
 
 from __future__ import annotations
 
-import itertools
-
-from lesample.core.belief import Belief, class_probs
-from lesample.domains.grocery import Action, most_probable_feasible
-from lesample.methods.base import Decision, MethodContext, plan_first_solvable
-from lesample.core.sampling import ranked, sample
+from lesample.core.belief import Belief
+from lesample.domains.grocery import Action
+from lesample.domains.grocery.feasibility import hypotheses
 from lesample.loop.world import Observation
-
-MAX_DRAWS = 200  # weighted draws before falling back to the most probable solvable hypotheses
+from lesample.methods.base import Decision, MethodContext, plan_first_solvable
 
 
 class LESample:
@@ -26,12 +22,8 @@ class LESample:
         Draws are rejected while their goal is unreachable, which samples from the belief
         conditioned on the task being solvable (the paper does not say what it does then).
         """
-        draws = (sample(belief, self.ctx.rng) for _ in range(MAX_DRAWS))
-        best = most_probable_feasible(belief.graph, class_probs(belief),
-                                      self.ctx.catalogue.heavy_classes)
-        fallback = itertools.chain([best] if best else [], ranked(belief))
-        return plan_first_solvable(self.ctx, belief, itertools.chain(draws, fallback),
-                                   limit=MAX_DRAWS + 1000)
+        candidates = hypotheses(belief, self.ctx.catalogue.heavy_classes, "sample", self.ctx.rng)
+        return plan_first_solvable(self.ctx, belief, candidates)
 
     def update(self, belief: Belief, action: Action, observation: Observation) -> None:
         """Nothing of its own: the shared belief has already collapsed on the observation."""

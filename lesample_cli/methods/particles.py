@@ -36,11 +36,3 @@ class ParticleSet:
             kept.append(sample(belief, self.rng))
         self.particles = kept[:self.size]
         return self.particles
-
-    def mode(self, belief: Belief) -> Hypothesis:
-        """Per object, the class most particles give it (ties: the belief's order)."""
-        mode = {}
-        for obj in belief.ids():
-            votes = [p[obj] for p in self.particles]
-            mode[obj] = max(belief.classes, key=lambda c: votes.count(c))
-        return mode

@@ -22,7 +22,8 @@ from lesample.methods.particles import ParticleSet
 from lesample.loop.world import Observation
 
 DEFAULTS = {"iterations": 10, "depth": 10, "particles": 10, "discount": 1.0,
-            "exploration": R_GOAL + R_PACK, "time_limit": 60.0, "preferred": True}
+            "exploration": R_GOAL + R_PACK, "time_limit": 60.0, "preferred": True,
+            "rollout": "informed"}  # informed reads the simulated state's hidden classes; blind not
 
 
 class _State(pomdp_py.State):
@@ -100,7 +101,8 @@ class POMCPER:
     def __init__(self, ctx: MethodContext):
         self.ctx = ctx
         self.options = {**DEFAULTS, **ctx.options}
-        self.model = PackingModel(ctx.catalogue.heavy_classes, bool(self.options["preferred"]))
+        self.model = PackingModel(ctx.catalogue.heavy_classes, bool(self.options["preferred"]),
+                                  str(self.options["rollout"]))
         self.particles = ParticleSet(int(self.options["particles"]), ctx.rng)
         self.searches: list[tuple[int, float]] = []  # (simulations, seconds) per decision
 
@@ -111,7 +113,7 @@ class POMCPER:
         agent = pomdp_py.Agent(pomdp_py.Particles(states), policy, _Transition(self.model),
                                _Sensor(), _Reward())
         action = self._search(agent)
-        return Decision(self.particles.mode(belief), [action.action], commit=1)
+        return Decision(None, [action.action], commit=1)  # no hypothesis: nothing to validate
 
     def _search(self, agent) -> _Action:
         opts = self.options

@@ -1,19 +1,22 @@
 """The paper's claims (Section VIII), each checked against bench rows with its numbers.
 
-A claim holds when the measured means are ordered as the paper says. Where two methods are
-compared on the same tasks (bench gives every method the same seeds), the paired difference
-and its standard error say whether the ordering is more than noise.
+Methods are compared on the same tasks (the bench gives every method the same seeds): a claim
+that A is below B "holds" when the 95 % t interval of the paired differences A - B lies wholly
+below 0, "does not hold" when it does not (no significant difference, or the other way), and
+is "not enough data" with fewer than ``stats.MIN_PAIRS`` pairs. Each claim prints its means,
+the paired interval, the number of pairs and the test.
 """
 
 from __future__ import annotations
 
-import math
 import statistics
 from dataclasses import dataclass
 
 import numpy as np
 
+from lesample.loop.record import RunRecord
 from lesample.methods import label
+from lesample.report.stats import MIN_PAIRS, Interval, mean_ci, verdict_less, wilson
 from lesample.report.tables import Row, select, stat
 
 
@@ -29,40 +32,48 @@ def _m(data: list[Row], method: str, noise: str, metric: str, **where) -> float:
 
 
 def paired(data: list[Row], a: str, b: str, noise: str, metric: str,
-           low_entropy: bool = True) -> tuple[float, float, int]:
-    """Mean and standard error of (a - b) over the tasks both ran."""
+           low_entropy: bool = True, entropy: float | None = None) -> Interval:
+    """The paired differences a - b over the tasks both ran (same scene, H, run and seed),
+    with their 95 % t interval."""
     def by_task(method):
-        return {(r.scene, r.entropy, r.run): r.values[metric]
-                for r in select(data, method, noise, low_entropy=low_entropy)}
+        return {(r.scene, r.entropy, r.run, r.seed): r.values[metric]
+                for r in select(data, method, noise, entropy=entropy, low_entropy=low_entropy)
+                if metric in r.values}
     ra, rb = by_task(a), by_task(b)
-    diffs = [ra[k] - rb[k] for k in ra.keys() & rb.keys()]
-    if len(diffs) < 2:
-        return float("nan"), float("nan"), len(diffs)
-    return statistics.fmean(diffs), statistics.stdev(diffs) / math.sqrt(len(diffs)), len(diffs)
+    return mean_ci([ra[k] - rb[k] for k in sorted(ra.keys() & rb.keys())])
 
 
 def _fmt(methods: list[str], values: list[float], unit: str = "") -> str:
     return ", ".join(f"{label(m)} {v:.2f}{unit}" for m, v in zip(methods, values))
 
 
+def _less(diff: Interval, what: str) -> str:
+    return f"{what}: {diff} (paired t, 95 %)"
+
+
 def _least(data, noise, metric, best: str, among: list[str], text: str, unit="") -> Claim:
+    """``best`` is below each other method, each by a paired interval wholly below 0."""
     present = [m for m in among if select(data, m, noise, low_entropy=True)]
     if best not in present or len(present) < 2:
         return Claim(text, None, "methods missing")
     values = [_m(data, m, noise, metric, low_entropy=True) for m in present]
-    mine = values[present.index(best)]
-    return Claim(text, all(mine <= v for v in values), _fmt(present, values, unit))
+    diffs = {m: paired(data, best, m, noise, metric) for m in present if m != best}
+    verdicts = [verdict_less(d) for d in diffs.values()]
+    holds = None if None in verdicts else all(verdicts)
+    evidence = _fmt(present, values, unit) + "; " + "; ".join(
+        _less(d, f"{label(best)} - {label(m)}") for m, d in diffs.items())
+    return Claim(text, holds, evidence)
 
 
-def _order(data, noise, metric, hi: str, lo: str, text: str, unit="", strict=True) -> Claim:
+def _order(data, noise, metric, hi: str, lo: str, text: str, unit="") -> Claim:
+    """``hi`` above ``lo``: the paired interval of lo - hi wholly below 0."""
     if not select(data, hi, noise, low_entropy=True) or not select(data, lo, noise, low_entropy=True):
         return Claim(text, None, "methods missing")
-    d, se, n = paired(data, hi, lo, noise, metric)
+    diff = paired(data, lo, hi, noise, metric)
     a = _m(data, hi, noise, metric, low_entropy=True)
     b = _m(data, lo, noise, metric, low_entropy=True)
-    holds = a > b if strict else a >= b
-    return Claim(text, holds, f"{_fmt([hi, lo], [a, b], unit)}; paired difference "
-                              f"{d:+.2f} ± {se:.2f} (s.e., {n} tasks)")
+    return Claim(text, verdict_less(diff),
+                 f"{_fmt([hi, lo], [a, b], unit)}; " + _less(diff, f"{label(lo)} - {label(hi)}"))
 
 
 def low_entropy_claims(data: list[Row], noise: str) -> list[Claim]:
@@ -87,10 +98,14 @@ def low_entropy_claims(data: list[Row], noise: str) -> list[Claim]:
     for method in ("despot", "pomcp-er"):
         sub = select(data, method, noise, low_entropy=True)
         if sub:
-            success, timed = stat(sub, "success")[0], stat(sub, "timed_out")[0]
+            wins = sum(int(r.values["success"]) for r in sub)
+            lo, hi = wilson(wins, len(sub))
+            timed = stat(sub, "timed_out")[0]
             claims.append(Claim(f"{label(method)} does not finish before the 900 s timeout",
-                                success == 0.0, f"success {100 * success:.0f}%, "
-                                                f"timed out {100 * timed:.0f}%"))
+                                None if len(sub) < MIN_PAIRS else wins == 0,
+                                f"success {wins}/{len(sub)} = {100 * wins / len(sub):.0f}% "
+                                f"(Wilson 95 % {100 * lo:.0f}-{100 * hi:.0f}%), "
+                                f"timed out {100 * timed:.0f}%"))
     return claims
 
 
@@ -101,37 +116,43 @@ def sweep_claims(data: list[Row], noise: str) -> list[Claim]:
     low, high = hs[0], [h for h in hs if h >= 0.6]
     methods = [m for m in ("lesample", "ffreplan", "bpstream", "despot", "pomcp-er")
                if select(data, m, noise)]
-    at_low = [_m(data, m, noise, "planning_time", entropy=low) for m in methods]
-    claims = [Claim(f"FF-Replan has the least planning time at H={low:g}",
-                    "ffreplan" in methods and
-                    at_low[methods.index("ffreplan")] <= min(at_low),
-                    _fmt(methods, at_low, " s"))]
-
-    def both(m, h):
-        return _m(data, m, noise, "planning_time", entropy=h) + \
-            _m(data, m, noise, "execution_time", entropy=h)
+    claims = []
+    if "ffreplan" in methods and len(methods) > 1:
+        at_low = {m: paired(data, "ffreplan", m, noise, "planning_time", low_entropy=False,
+                            entropy=low) for m in methods if m != "ffreplan"}
+        verdicts = [verdict_less(d) for d in at_low.values()]
+        claims.append(Claim(f"FF-Replan has the least planning time at H={low:g}",
+                            None if None in verdicts else all(verdicts),
+                            "; ".join(_less(d, f"FF-Replan - {label(m)}")
+                                      for m, d in at_low.items())))
     if high and {"ffreplan", "lesample"} <= set(methods):
-        ff = [both("ffreplan", h) for h in high]
-        le = [both("lesample", h) for h in high]
-        claims.append(Claim("For H >= 0.6, FF-Replan spends more planning + execution time "
-                            "than LESAMPLE", all(f > g for f, g in zip(ff, le)),
-                            "; ".join(f"H={h:g}: {f:.1f} vs {g:.1f} s"
-                                      for h, f, g in zip(high, ff, le))))
+        diffs = {h: paired(data, "lesample", "ffreplan", noise, "total_time", low_entropy=False,
+                           entropy=h) for h in high}
+        verdicts = [verdict_less(d) for d in diffs.values()]
+        claims.append(Claim("For H >= 0.6, FF-Replan spends more total time than LESAMPLE",
+                            None if None in verdicts else all(verdicts),
+                            "; ".join(_less(d, f"H={h:g}, LESAMPLE - FF-Replan")
+                                      for h, d in diffs.items())))
     if {"bpstream", "lesample"} <= set(methods):
+        diffs = {h: paired(data, "lesample", "bpstream", noise, "planning_time",
+                           low_entropy=False, entropy=h) for h in hs}
+        verdicts = [verdict_less(d) for d in diffs.values()]
         bp = [_m(data, "bpstream", noise, "planning_time", entropy=h) for h in hs]
         le = [_m(data, "lesample", noise, "planning_time", entropy=h) for h in hs]
         claims.append(Claim("BPSTREAM* plans longer than LESAMPLE at every H",
-                            all(b > g for b, g in zip(bp, le)),
-                            f"ratio {min(np.divide(bp, le)):.1f}x to {max(np.divide(bp, le)):.1f}x"))
+                            None if None in verdicts else all(verdicts),
+                            f"ratio {min(np.divide(bp, le)):.1f}x to "
+                            f"{max(np.divide(bp, le)):.1f}x; the paired interval is below 0 at "
+                            f"{sum(bool(v) for v in verdicts)} of {len(hs)} H values"))
     return claims
 
 
 def markdown(claims: list[Claim]) -> str:
-    mark = {True: "holds", False: "**does not hold**", None: "not tested"}
+    mark = {True: "holds", False: "**does not hold**", None: "not enough data"}
     return "\n".join(f"- {c.text}: {mark[c.holds]} ({c.evidence})" for c in claims)
 
 
-def top_class_errors(records: list[dict]) -> dict[tuple[str, float], tuple[float, float]]:
+def top_class_errors(records: list[RunRecord]) -> dict[tuple[str, float], tuple[float, float]]:
     """Per (noise, H): how often the initial belief's most probable class is wrong, and how
     often a weighted draw is (1 - B_i(true class)), over the objects first detected.
 
@@ -144,10 +165,11 @@ def top_class_errors(records: list[dict]) -> dict[tuple[str, float], tuple[float
     from lesample.loop.world import simulator
 
     catalogue = default_catalogue()
-    tasks = {(r["scene"], float(r["entropy"]), r["noise"], int(r["seed"]),
-              r.get("sim", "symbolic"), r.get("perception", "synthetic")) for r in records}
+    tasks = {(r.scene, float(r.entropy), r.noise, r.wrong_top, r.seed, r.sim, r.perception)
+             for r in records}
     tally: dict[tuple[str, float], list[tuple[float, float]]] = {}
-    for scene_name, h, noise, seed, sim, perception in sorted(tasks):
+    for scene_name, h, noise, wrong_top, seed, sim, perception in sorted(
+            tasks, key=lambda t: (t[0], t[1], t[2], -1 if t[3] is None else t[3], *t[4:])):
         scene = load_scene(scene_name, catalogue)
         world = simulator(sim)(scene)
         try:
@@ -156,11 +178,12 @@ def top_class_errors(records: list[dict]) -> dict[tuple[str, float], tuple[float
             world.close()
         perception_seed = int(np.random.SeedSequence(seed).generate_state(2)[0])
         belief = belief_from_detections(detections, catalogue, scene.box_slots, h, noise,
-                                        perception_seed)
+                                        perception_seed, wrong_top=wrong_top)
         truth = scene.classes
         for obj in belief.objects:
             p_true = obj.probs[belief.classes.index(truth[obj.id])]
-            tally.setdefault((noise, h), []).append(
+            label = noise if wrong_top is None else f"{noise}+wt{wrong_top:g}"
+            tally.setdefault((label, h), []).append(
                 (float(belief.top(obj.id) != truth[obj.id]), 1.0 - p_true))
     return {k: (statistics.fmean(a for a, _ in v), statistics.fmean(b for _, b in v))
             for k, v in tally.items()}

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
+from lesample.loop.record import RunRecord
 from lesample.report import claims as claims_mod
+from lesample.report import crossover
 from lesample.report.tables import (cost_table, entropies, noises, ordered_methods, rows,
                                     sweep_table, table1)
 
@@ -13,9 +14,13 @@ NOTE = """\
 Times are those the runner records: *planning* is wall-clock time deciding on this machine
 (Fast Downward calls included), *execution* is motion planning plus simulated robot time
 (the symbolic simulator charges a nominal 10 s per action and plans no motion), *total* is
-their sum, which the 900 s timeout bounds. Mean ± population standard deviation over the
-episodes (5 scenes x 5 runs x each H). The paper's numbers (Table I) are from pybullet with
-BiRRT motion planning, so absolute times are not comparable; orderings are."""
+their sum, which the timeout bounds. Mean ± population standard deviation over the
+episodes; success rates with their Wilson 95 % interval. *Wasted actions* are a method's
+actions minus the fewest that pack the true scene (the same yardstick for every method);
+*put-downs* count the picks that had to go back to the table. Mistakes (failed Validates)
+are "n/a" for POMCP-ER and DESPOT: they plan in belief space and commit to no hypothesis.
+The paper's numbers (Table I) are from pybullet with BiRRT motion planning, so absolute
+times are not comparable; orderings are."""
 
 ANALYSIS = """\
 Under the `calibrated` noise model the true class is drawn from the belief itself. Then an
@@ -30,16 +35,43 @@ probable class is wrong (the argmax's mistake rate) and the mean 1 - B_i(true cl
 weighted draw's)."""
 
 
-def bench_command(records: list[dict[str, Any]], output: str) -> str:
+CROSSOVER = """\
+LESAMPLE minus FF-Replan on the same tasks, against the share of objects whose top class is
+wrong (`--wrong-top`, the top two confidences swapped before entropy is added). Negative
+favours LESAMPLE; bold marks a 95 % interval wholly on one side of 0. With `hold` a mistake
+keeps the item in the hand and packs it where it belongs; with `put-back` it goes down on the
+table and must be picked again (two extra actions), as in the paper's authors' code."""
+
+
+def protocol_sentence(records: list[RunRecord]) -> str:
+    """What was run, read from the records themselves."""
+    data = rows(records)
+    runs = sorted({r.run or 0 for r in records})
+    sims = sorted({r.sim for r in records})
+    items = sorted({int(r.values["items_total"]) for r in data})
+    return (f"Protocol as run: methods {', '.join(ordered_methods(data))}; scenes "
+            f"{', '.join(sorted({r.scene for r in records}))} ({'/'.join(map(str, items))} items); "
+            f"H {', '.join(f'{h:g}' for h in entropies(data))}; conditions "
+            f"{', '.join(noises(data))}; {len(runs)} run(s) per task; simulator "
+            f"{', '.join(sims)}, perception {', '.join(sorted({r.perception for r in records}))}.")
+
+
+def bench_command(records: list[RunRecord], output: str) -> str:
     """The ``lesample bench`` command line that asks for exactly these episodes."""
     data = rows(records)
-    first = next((r for r in records if r.get("config")), {})
-    config = first.get("config", {})
-    runs = 1 + max((int(r.get("run", 0)) for r in records), default=0)
+    config = next((r.config for r in records if r.config), {})
+    runs = 1 + max((r.run or 0 for r in records), default=0)
+    wrong_tops = sorted({r.wrong_top for r in records if r.wrong_top is not None})
+    recoveries = sorted({r.recovery for r in records})
     parts = ["lesample bench", f"--methods {','.join(ordered_methods(data))}",
-             f"--scenes {','.join(sorted({r['scene'] for r in records}))}",
+             f"--scenes {','.join(sorted({r.scene for r in records}))}",
              f"--entropies {','.join(f'{h:g}' for h in entropies(data))}",
-             f"--noise {','.join(noises(data))}", f"--runs {runs}",
+             f"--noise {','.join(sorted({r.noise for r in records}))}", f"--runs {runs}"]
+    if wrong_tops:
+        parts.append(f"--wrong-top {','.join(f'{e:g}' for e in wrong_tops)}")
+    if recoveries != ["hold"]:
+        parts.append(f"--recovery {','.join(recoveries)}")
+    parts += [
              f"--timeout {config.get('timeout', 900):g}", f"--sim {config.get('sim', 'symbolic')}",
              f"--perception {config.get('perception', 'synthetic')}",
              f"--fd {'inprocess' if config.get('planner', {}).get('inprocess') else 'driver'}",
@@ -47,7 +79,7 @@ def bench_command(records: list[dict[str, Any]], output: str) -> str:
     return " ".join(parts)
 
 
-def _error_table(records: list[dict[str, Any]]) -> str:
+def _error_table(records: list[RunRecord]) -> str:
     rates = claims_mod.top_class_errors(records)
     hs = sorted({h for _, h in rates})
     lines = ["| noise | " + " | ".join(f"H={h:g}" for h in hs) + " |", "|---|" + "---|" * len(hs)]
@@ -58,13 +90,14 @@ def _error_table(records: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n\n(argmax wrong / weighted draw wrong, per object)"
 
 
-def document(records: list[dict[str, Any]], source: str, figures: list[Path],
+def document(records: list[RunRecord], source: str, figures: list[Path],
              command: str | None = None) -> str:
     data = rows(records)
-    errors = [r for r in records if r.get("result") is None]
+    errors = [r for r in records if r.result is None]
     out = ["# LESAMPLE and the baselines: the paper's experiment (Section VIII)", "",
            f"Results: `{source}`, {len(data)} episodes"
            + (f", {len(errors)} that ended in an error (left out)" if errors else "") + ".", "",
+           protocol_sentence(records), "",
            "Made with:", "", "```", command or bench_command(records, source),
            f"lesample report {source} -o <dir>", "```", "", NOTE, "",
            "## What an episode costs (all episodes, this machine)", "", cost_table(data), ""]
@@ -79,6 +112,10 @@ def document(records: list[dict[str, Any]], source: str, figures: list[Path],
                     "Mistakes:", "", sweep_table(data, noise, "mistakes"), "",
                     "Total time (s):", "", sweep_table(data, noise, "total_time", 1), "",
                     claims_mod.markdown(sweep), ""]
+    found = crossover.points(data)
+    if found:
+        out += ["## Where does sampling beat the argmax? (the crossover)", "", CROSSOVER, "",
+                crossover.verdict(found), "", crossover.table(found), ""]
     out += ["## Which class does the noise rank first?", "", ANALYSIS, "", _error_table(records),
             "", "## Figures", ""]
     out += [f"![{p.stem}]({p.name})" for p in figures]

@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from lesample.methods import label
+from lesample.report import crossover
 from lesample.report.tables import (Row, entropies, noises, ordered_methods, select,
                                     stat)
 
@@ -69,6 +70,37 @@ def _sweep(data: list[Row], path: Path) -> Path:
     return path
 
 
+def _crossover(found: list, path: Path) -> Path:
+    """LESAMPLE - FF-Replan against the wrong-top share, one line per noise model, recovery
+    and scene size, with 95 % intervals."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(crossover.METRICS), figsize=(4.6 * len(crossover.METRICS), 3.6),
+                             squeeze=False)
+    lines = sorted({(p.model, p.recovery, p.items) for p in found})
+    for ax, metric in zip(axes[0], crossover.METRICS):
+        for k, (model, recovery, items) in enumerate(lines):
+            pts = [p for p in found if (p.model, p.recovery, p.items) == (model, recovery, items)
+                   and p.diffs[metric].n > 1]
+            if not pts:
+                continue
+            xs = [p.wrong_top for p in pts]
+            ys = [p.diffs[metric].mean for p in pts]
+            err = [[p.diffs[metric].mean - p.diffs[metric].low for p in pts],
+                   [p.diffs[metric].high - p.diffs[metric].mean for p in pts]]
+            ax.errorbar(xs, ys, yerr=err, capsize=2, marker="o", markersize=3, color=f"C{k}",
+                        label=f"{model}, {recovery}, {items} items")
+        ax.axhline(0.0, color="black", linewidth=0.7)
+        ax.set_xlabel("share of objects whose top class is wrong (--wrong-top)")
+        ax.set_ylabel(f"LESAMPLE - FF-Replan: {metric.replace('_', ' ')}")
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle("Where does sampling beat the argmax? Paired differences, 95 % intervals",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def write_figures(data: list[Row], out: Path) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     paths = [
@@ -82,4 +114,7 @@ def write_figures(data: list[Row], out: Path) -> list[Path]:
     ]
     if len(entropies(data)) > 1:
         paths.append(_sweep(data, out / "fig9_entropy_sweep.png"))
+    found = crossover.points(data)
+    if found:
+        paths.append(_crossover(found, out / "crossover.png"))
     return paths

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 from typing import Any, Iterable
 
 from lesample.experiment.protocol import PRESETS
+from lesample.loop.record import RunRecord
+from lesample.report.stats import wilson
 from lesample.methods import METHODS, PAPER_METHODS, label
 
 METRICS = ("total_time", "time_per_action", "items_packed", "mistakes", "actions", "success",
@@ -27,13 +29,25 @@ class Row:
     noise: str
     run: int
     values: dict[str, float]
+    seed: int = 0
+    validated: bool = True  # the method's decisions carried hypotheses (mistakes mean something)
+    model: str = ""  # the noise model alone; ``noise`` is the whole condition (see condition())
+    wrong_top: float | None = None
+    recovery: str = "hold"
 
 
-def rows(records: Iterable[dict[str, Any]]) -> list[Row]:
+def condition(record: RunRecord) -> str:
+    """The noise condition a record ran under, as the report groups it: the noise model, its
+    wrong-top share when one was set, and the recovery when it was not the default."""
+    label = record.noise if record.wrong_top is None else f"{record.noise}+wt{record.wrong_top:g}"
+    return label if record.recovery == "hold" else f"{label}/{record.recovery}"
+
+
+def rows(records: Iterable[RunRecord]) -> list[Row]:
     """One row per finished episode (records that carry an error are left out)."""
     out = []
     for rec in records:
-        r = rec.get("result")
+        r = rec.result
         if r is None:
             continue
         values = {"total_time": r["episode_time"], "time_per_action": r["time_per_action"],
@@ -42,10 +56,20 @@ def rows(records: Iterable[dict[str, Any]]) -> list[Row]:
                   "planning_time": r["planning_time"],
                   "execution_time": r["motion_time"] + r["robot_time"],
                   "plan_calls": r["plan_calls"], "timed_out": float(r["timed_out"]),
-                  "wall_time": r["wall_time"], "decisions": r["decisions"]}
-        out.append(Row(rec["method"], rec["scene"], float(rec["entropy"]), rec["noise"],
-                       int(rec.get("run", 0)), values))
+                  "wall_time": r["wall_time"], "decisions": r["decisions"],
+                  "items_total": r["items_total"]}
+        if r.get("wasted_actions") is not None:
+            values["wasted_actions"] = r["wasted_actions"]
+        values["put_downs"] = r.get("put_downs", _put_downs(r.get("trace", [])))
+        out.append(Row(rec.method, rec.scene, float(rec.entropy), condition(rec),
+                       int(rec.run or 0), values, rec.seed, bool(r.get("validated", True)),
+                       rec.noise, rec.wrong_top, rec.recovery))
     return out
+
+
+def _put_downs(trace: list[dict[str, Any]]) -> int:
+    """Put-downs in an older record's trace (newer records count them)."""
+    return sum(1 for s in trace if s.get("success") and str(s.get("action", "")).startswith("(put-down"))
 
 
 def mean_sd(values: list[float]) -> tuple[float, float]:
@@ -64,7 +88,8 @@ def select(data: list[Row], method: str | None = None, noise: str | None = None,
 
 
 def stat(data: list[Row], metric: str) -> tuple[float, float]:
-    return mean_sd([r.values[metric] for r in data])
+    """Mean and sd of ``metric`` over the rows that have it (older records lack some)."""
+    return mean_sd([r.values[metric] for r in data if metric in r.values])
 
 
 def ordered_methods(data: list[Row]) -> list[str]:
@@ -90,8 +115,9 @@ def cell(data: list[Row], metric: str, digits: int = 1) -> str:
 def table1(data: list[Row], noise: str) -> str:
     """Table I for one noise model (H in 0.3-0.5), mean ± sd, beside the paper's numbers."""
     head = ("| Method | n | Total time (s) | paper | Time/action (s) | paper | Items packed | "
-            "paper | Mistakes | Actions | Success | Planning (s) | Execution (s) |")
-    lines = [head, "|" + "---|" * 13]
+            "paper | Mistakes | Wasted actions | Put-downs | Actions | Success (Wilson 95 %) | "
+            "Planning (s) | Execution (s) |")
+    lines = [head, "|" + "---|" * 15]
     for method in ordered_methods(data):
         sub = select(data, method, noise, low_entropy=True)
         if not sub:
@@ -99,11 +125,15 @@ def table1(data: list[Row], noise: str) -> str:
         paper = METHODS[method].paper_table1 if method in METHODS else None
         ptot, ptpa, pitems = (f"{paper[0]:.1f}" + ("**" if paper[0] >= 900 else ""),
                               f"{paper[1]:.1f}", f"{paper[2]:.1f}") if paper else ("-",) * 3
-        success = stat(sub, "success")[0]
+        wins = sum(int(r.values["success"]) for r in sub)
+        lo, hi = wilson(wins, len(sub))
+        mistakes = cell(sub, "mistakes", 2) if any(r.validated for r in sub) else "n/a"
         lines.append(f"| {label(method)} | {len(sub)} | {cell(sub, 'total_time')} "
                      f"| {ptot} | {cell(sub, 'time_per_action', 2)} | {ptpa} "
-                     f"| {cell(sub, 'items_packed')} | {pitems} | {cell(sub, 'mistakes', 2)} "
-                     f"| {cell(sub, 'actions')} | {100 * success:.0f}% "
+                     f"| {cell(sub, 'items_packed')} | {pitems} | {mistakes} "
+                     f"| {cell(sub, 'wasted_actions', 2)} | {cell(sub, 'put_downs', 2)} "
+                     f"| {cell(sub, 'actions')} | {100 * wins / len(sub):.0f}% "
+                     f"({100 * lo:.0f}-{100 * hi:.0f}%) "
                      f"| {cell(sub, 'planning_time', 2)} | {cell(sub, 'execution_time')} |")
     return "\n".join(lines)
 
