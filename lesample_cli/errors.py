@@ -100,3 +100,10 @@ class PlannerError(LesampleError):
 
 class MissingDependency(LesampleError):
     exit_code = MISSING_DEPENDENCY
+
+
+class BadArgument(LesampleError):
+    """A command-line value out of its range, reported as one line (click's own usage errors
+    print the usage too)."""
+
+    exit_code = USAGE

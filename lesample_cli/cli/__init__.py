@@ -26,6 +26,7 @@ SUBCOMMANDS = {
     "bench": "lesample.cli.bench:bench",
     "report": "lesample.cli.report:report",
     "train-detector": "lesample.cli.train_detector:train_detector",
+    "scene": "lesample.cli.scene:scene",
 }
 
 HELP = {
@@ -38,6 +39,7 @@ HELP = {
     "bench": "The paper's experiment: every method on every task, to a results file.",
     "report": "Results file to a Markdown report with Table I and the figures.",
     "train-detector": "Train the image detector on pybullet renders (reproducible from a seed).",
+    "scene": "Scene files: 'scene generate' writes a random solvable scene (up to 50 items).",
 }
 
 

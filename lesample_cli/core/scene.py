@@ -5,7 +5,8 @@ A scene is YAML::
     format: lesample-scene
     version: 1
     name: s1
-    box: {slots: 4}                # box floor slots; optional xy on the table
+    box: {slots: 4}                # box floor slots; optional xy on the table, and
+                                   # grid: [rows, columns] (rows x columns = slots)
     items:
       - {id: o1, class: master_chef_can, support: table, xy: [0.10, -0.45], yaw: 0.3}
       - {id: o2, class: pudding_box, support: o1}     # stacked on o1
@@ -53,6 +54,7 @@ class Scene:
     items: tuple[SceneItem, ...]
     box_slots: int
     box_xy: tuple[float, float] | None = None
+    box_grid: tuple[int, int] | None = None  # rows x columns of floor slots, when given
     extra: dict[str, Any] = field(default_factory=dict)  # simulator-specific state, kept as is
 
     @property
@@ -102,6 +104,21 @@ def _item(entry: Any, index: int, source: str) -> SceneItem:
         raise FormatError(f"items[{index}]: missing or bad field ({err})", source=source) from None
 
 
+def _grid(box: dict, source: str) -> tuple[int, int] | None:
+    """The box's optional ``grid: [rows, columns]``, whose product must be its slots."""
+    grid = box.get("grid")
+    if grid is None:
+        return None
+    if (not isinstance(grid, list) or len(grid) != 2
+            or not all(isinstance(v, int) and v >= 1 for v in grid)):
+        raise FormatError("box: grid must be [rows, columns], two positive integers",
+                          source=source)
+    if grid[0] * grid[1] != box["slots"]:
+        raise FormatError(f"box: a {grid[0]} x {grid[1]} grid has {grid[0] * grid[1]} slots, "
+                          f"not {box['slots']}", source=source)
+    return grid[0], grid[1]
+
+
 def parse_scene(data: Any, source: str, catalogue: Catalogue | None = None) -> Scene:
     catalogue = catalogue or default_catalogue()
     if not isinstance(data, dict) or data.get("format") != FORMAT:
@@ -128,7 +145,7 @@ def parse_scene(data: Any, source: str, catalogue: Catalogue | None = None) -> S
     xy = box.get("xy")
     scene = Scene(name=str(data.get("name", os.path.basename(source))), items=items,
                   box_slots=box["slots"], box_xy=(float(xy[0]), float(xy[1])) if xy else None,
-                  extra=dict(data.get("sim") or {}))
+                  box_grid=_grid(box, source), extra=dict(data.get("sim") or {}))
     scene.graph.check(source)
     heavy = [i.id for i in items if catalogue.is_heavy(i.cls)]
     if len(heavy) > scene.box_slots:
@@ -154,6 +171,8 @@ def scene_dict(scene: Scene) -> dict[str, Any]:
             entry["pose"] = [round(v, 6) for v in item.pose]
         items.append(entry)
     box: dict[str, Any] = {"slots": scene.box_slots}
+    if scene.box_grid is not None:
+        box["grid"] = list(scene.box_grid)
     if scene.box_xy is not None:
         box["xy"] = list(scene.box_xy)
     data = {"format": FORMAT, "version": VERSION, "name": scene.name, "box": box, "items": items}
