@@ -10,18 +10,19 @@ import numpy as np
 
 from lesample.core.belief import Belief
 from lesample.core.catalogue import Catalogue
+from lesample.core.planner import Deadline, Planner
 from lesample.errors import NoPlanError, UnsolvableError
 from lesample.domains.grocery import Action, hypothesis_feasible
-from lesample.loop.planning import TaskPlanner
 from lesample.loop.world import Observation
 
 
 @dataclass
 class MethodContext:
-    planner: TaskPlanner
+    planner: Planner  # the core's interface; Fast Downward behind it (loop.planning)
     catalogue: Catalogue
     rng: np.random.Generator
     options: dict[str, Any] = field(default_factory=dict)
+    deadline: Deadline = field(default_factory=Deadline)  # when the current decision must end
 
 
 @dataclass(frozen=True)

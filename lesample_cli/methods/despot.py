@@ -74,13 +74,14 @@ class DESPOT:
         return Decision(self.particles.mode(belief), [best], commit=1)
 
     def _search(self, root: _Node) -> tuple[int, float]:
+        limit = self.ctx.deadline.limit(float(self.options["time_limit"]))
         start, trials = time.perf_counter(), 0
         while trials < int(self.options["iterations"]):
             if root.upper - root.lower <= 1e-9:
                 break
             self._trial(root)
             trials += 1
-            if time.perf_counter() - start >= float(self.options["time_limit"]):
+            if time.perf_counter() - start >= limit:
                 break
         return trials, time.perf_counter() - start
 
