@@ -19,6 +19,8 @@ import os
 import sys
 import tempfile
 import time
+from dataclasses import replace
+from functools import cache
 from pathlib import Path
 
 from lesample.fd_wrapper.planner import (DEFAULT_SEARCH, ENV_DRIVER, FD_PLAN_FOUND, PlanResult,
@@ -29,7 +31,9 @@ from lesample.errors import PDDLError, PlannerError, PlannerTimeout
 _translator = None
 
 
+@cache
 def _bin_dir() -> Path:
+    """The bundled build's binaries (only used when no other driver is named)."""
     return find_driver().parent / "builds" / "release" / "bin"
 
 
@@ -82,18 +86,27 @@ def plan_inprocess(domain: str | os.PathLike, problem: str | os.PathLike, *,
     start = time.perf_counter()
     sas = translate(domain, problem)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.01)
+    result = search_sas(sas, search=search, time_limit=left, source=str(problem))
+    return replace(result, wall=time.perf_counter() - start)
+
+
+def search_sas(sas: str, *, search: str | None = None, time_limit: float | None = None,
+               source: str = "<sas>") -> PlanResult:
+    """Fast Downward's search binary on a SAS+ task given as text (on its stdin); the plan's
+    steps as the task names its operators. ``time_limit`` bounds the whole process tree."""
+    start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="lesample-fd-") as scratch:
         argv = [str(_bin_dir() / "downward"), "--search", search or DEFAULT_SEARCH,
                 "--internal-plan-file", "sas_plan"]
-        done = run(argv, cwd=scratch, time_limit=left, stdin=sas)
+        done = run(argv, cwd=scratch, time_limit=time_limit, stdin=sas)
         output = done.stdout + "\n" + done.stderr
         if done.timed_out:
-            raise PlannerTimeout(f"no plan within the time limit of {time_limit} s",
-                                 source=str(problem))
+            raise PlannerTimeout(f"no plan within the time limit of {time_limit:.3g} s",
+                                 source=source)
         plan_files = sorted(Path(scratch).glob("sas_plan*"))
         if done.returncode in FD_PLAN_FOUND and plan_files:
             text = plan_files[-1].read_text()
             return PlanResult(tuple(read_plan(text, str(plan_files[-1]))), _cost(text),
                               time.perf_counter() - start, _search_time(output), tuple(argv))
-    _raise_for(done.returncode, output, problem, time_limit, memory_limit_mb)
+    _raise_for(done.returncode, output, Path(source), time_limit, None)
     raise AssertionError("unreachable")

@@ -22,7 +22,12 @@ from lesample.errors import (NoPlanError, PDDLError, PlannerError, PlannerNotFou
                                  PlannerOutOfMemory, PlannerTimeout, UnsolvableError)
 
 ENV_DRIVER = "LESAMPLE_FAST_DOWNWARD"
-DEFAULT_SEARCH = "astar(lmcut())"  # optimal, so action counts compare across methods
+# Lazy greedy best-first search with the FF heuristic and its preferred operators (the paper's
+# authors' "ff-lazy"): milliseconds at 50 grocery items, where A* with LM-cut ("astar(lmcut())",
+# optimal) finds nothing in minutes above 10; on the shipped 8-item scenes it gives the optimal
+# action count for every hypothesis the loop draws (docs/scale.md, tests/test_default_search.py).
+DEFAULT_SEARCH = "let(h,ff(),lazy_greedy([h],preferred=[h]))"
+OPTIMAL_SEARCH = "astar(lmcut())"
 
 # Fast Downward driver exit codes (driver/returncodes.py)
 FD_PLAN_FOUND = {0, 1, 2, 3}

@@ -9,7 +9,9 @@ import yaml
 from lesample import errors
 from lesample.core.generate import SceneSpec, generate, parse_slots
 from lesample.core.scene import load_scene, parse_scene, scene_dict
+from lesample.domains.grocery import apply, arrangement_errors, goal_reached, violation
 from lesample.errors import BadArgument, FormatError
+from lesample.loop.planning import TaskPlanner
 from lesample.sim import layout
 from tests.conftest import run_cli
 from tests.test_cli import one_line_error
@@ -48,6 +50,18 @@ def test_generated_scenes_are_valid_and_what_was_asked(spec, catalogue):
     assert generate(spec, catalogue) == scene  # seeded
 
 
+@pytest.mark.parametrize("spec", SPECS, ids=lambda s: f"{s.items}items-{s.heavy}heavy")
+def test_generated_scenes_are_solvable(spec, catalogue):
+    scene = generate(spec, catalogue)
+    heavy = {o: catalogue.is_heavy(c) for o, c in scene.classes.items()}
+    graph = scene.graph
+    planner = TaskPlanner(catalogue=catalogue)
+    for action in planner.solve(graph, scene.classes):
+        assert violation(graph, action, heavy, strict=True) is None
+        graph = apply(graph, action)
+    assert goal_reached(graph) and arrangement_errors(graph, heavy) == []
+
+
 def test_stacks_of_every_height_up_to_four_occur(catalogue):
     seen = set()
     for seed in range(5):
@@ -74,7 +88,7 @@ def test_a_grid_must_hold_the_slots(catalogue):
         parse_scene(data, "t")
 
 
-def test_the_command_writes_the_scene(tmp_path):
+def test_the_command_writes_a_scene_the_loop_runs(tmp_path):
     out = tmp_path / "s20.yaml"
     done = run_cli("scene", "generate", "--items", "20", "--heavy", "9", "--slots", "3x3",
                    "--stacks", "3", "--seed", "1", "-o", out)
@@ -82,6 +96,8 @@ def test_the_command_writes_the_scene(tmp_path):
     scene = load_scene(str(out))
     assert len(scene.items) == 20 and scene.box_grid == (3, 3)
     assert out.read_text().startswith("# Generated: lesample scene generate --items 20")
+    loop = run_cli("loop", "--scene", out, "--entropy", "0.3", "--sim", "symbolic", "-q")
+    assert loop.returncode == 0, loop.stderr
 
 
 @pytest.mark.parametrize("args, fragment", [
