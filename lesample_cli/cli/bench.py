@@ -46,6 +46,8 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
               show_default=True,
               help="Fast Downward: translator in the worker and only the search as a subprocess "
                    "(the same plans, ~4x faster calls), or the fast-downward.py driver.")
+@click.option("--plan-time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Seconds per plan call (a call that reaches it is a failed decision).")
 @click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
               help="Local worker processes.")
 @click.option("--ray", "ray_address", default=None,
@@ -54,7 +56,7 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
               help="A method budget, e.g. pomcp-er.iterations=100 (JSON value).")
 @click.option("-o", "--output", required=True, help="Results file (JSON lines), appended to.")
 def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, perception, fd,
-          workers, ray_address, options, output) -> None:
+          plan_time_limit, workers, ray_address, options, output) -> None:
     """Run every method on every task of the protocol, each episode once.
 
     Each finished episode is appended at once to OUTPUT as one JSON line (the run record with
@@ -68,7 +70,8 @@ def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, percept
     from lesample.loop.planning import PlannerOptions
 
     protocol = ExperimentProtocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
-                        planner=PlannerOptions(inprocess=fd == "inprocess"),
+                        planner=PlannerOptions(inprocess=fd == "inprocess",
+                                               time_limit=plan_time_limit),
                         noises=_split(noise, list(NOISE_MODELS), "--noise"),
                         entropies=tuple(float(h) for h in _split(entropies)) or PRESETS[preset],
                         method_options=_method_options(options))

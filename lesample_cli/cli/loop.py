@@ -30,7 +30,15 @@ from lesample.loop.world import SIMULATORS
                    "choice, with --sim symbolic, which renders no images).")
 @click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=900.0,
               show_default=True,
-              help="Seconds of episode time (planning + motion planning + robot time).")
+              help="Seconds of episode time (planning + motion planning + robot time), and of "
+                   "wall time: no plan call runs past it.")
+@click.option("--plan-time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Seconds per plan call; a call that reaches it is a failed decision "
+                   "(recorded in the run record), and the loop goes on.")
+@click.option("--translator", type=click.Choice(["direct", "fd"]), default="direct",
+              show_default=True,
+              help="direct: the grocery task written as SAS+ by lesample; fd: Fast Downward's "
+                   "translator on the PDDL problem (the same optimal costs, slower).")
 @click.option("--json-out", default=None, help="Write the run record (JSON) here.")
 @click.option("--search", default=None, help="Fast Downward search string.")
 @click.option("--alias", default=None, help="Fast Downward alias instead of --search.")
@@ -44,9 +52,10 @@ from lesample.loop.world import SIMULATORS
 @click.option("--snapshot", default=None, help="pybullet: a PNG of the final box.")
 @click.option("--quiet", "-q", is_flag=True, help="Only the summary.")
 def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: str,
-         perception: str | None, timeout: float, json_out: str | None, search: str | None,
-         alias: str | None, driver: str | None, fd: str, gui: bool, record: str | None,
-         snapshot: str | None, quiet: bool) -> None:
+         perception: str | None, timeout: float, plan_time_limit: float | None,
+         translator: str, json_out: str | None, search: str | None, alias: str | None,
+         driver: str | None, fd: str, gui: bool, record: str | None, snapshot: str | None,
+         quiet: bool) -> None:
     """Pack a scene with a method, replanning after every failed Validate.
 
     Perceive, sample, plan (Fast Downward), execute and validate, update the belief, replan,
@@ -67,7 +76,9 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
     config = EpisodeConfig(scene=scene, entropy=entropy, method=method, noise=noise, seed=seed,
                            sim=sim, perception=perception, timeout=timeout,
                            planner=PlannerOptions(search=search, alias=alias, driver=driver,
-                                                  inprocess=fd == "inprocess"),
+                                                  inprocess=fd == "inprocess",
+                                                  time_limit=plan_time_limit,
+                                                  translator=translator),
                            sim_options=sim_options)
     console = Console(stderr=True)
     title = f"{method} on {scene}  H = {entropy}"

@@ -75,6 +75,8 @@ class LoopView:
             return f"{data['action']}" + (f"  (saw {obs.picked_class})" if obs.picked_class else "")
         if kind == "failure":
             return f"{data['action']}: failed ({data['observation'].failure}), replanning"
+        if kind == "timeout":
+            return f"decision failed: {data['error']}"
         if kind == "joined":
             return f"newly visible: {', '.join(data['objects'])}"
         return None

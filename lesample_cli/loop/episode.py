@@ -6,6 +6,12 @@ with the class the hypothesis gave that object. Every observed class collapses t
 (even a valid one, so a later replan cannot forget it); a failed Validate discards the rest
 of the plan. The episode ends when the belief's own scene graph has every object packed, or
 on the timeout; success is then judged by the world on its ground truth.
+
+The timeout bounds both the episode's time (planning + motion planning + simulated robot time)
+and its wall time. Before each decision the method's deadline is set to what is left of it, so
+no plan call outlives the episode; a decision that runs out of time (PlannerTimeout) is a
+failed decision, recorded in the trace, and counts towards ``max_failures`` like a failed
+action.
 """
 
 from __future__ import annotations
@@ -16,7 +22,8 @@ from typing import Any, Callable
 
 from lesample.core.belief import Belief
 from lesample.core.catalogue import Catalogue
-from lesample.errors import LesampleError
+from lesample.core.planner import Deadline
+from lesample.errors import LesampleError, PlannerTimeout
 from lesample.loop.execution import validate
 from lesample.domains.grocery import goal_reached
 from lesample.methods import Method
@@ -45,6 +52,7 @@ class EpisodeResult:
     failed_actions: int = 0  # actions the world could not carry out
     plan_calls: int = 0
     decisions: int = 0
+    failed_decisions: int = 0  # decisions that ran out of time (a planner timeout)
     planning_time: float = 0.0  # wall seconds deciding (task planning, Fast Downward included)
     motion_time: float = 0.0  # wall seconds of motion planning inside the executor
     robot_time: float = 0.0  # simulated seconds the robot moved (the paper's execution time)
@@ -54,6 +62,7 @@ class EpisodeResult:
     stop_reason: str = ""
     arrangement_errors: list[str] = field(default_factory=list)
     trace: list[dict[str, Any]] = field(default_factory=list)
+    plan_call_times: list[float] = field(default_factory=list)  # wall seconds of each call
 
     @property
     def time_per_action(self) -> float:
@@ -78,9 +87,12 @@ def _visible(graph: SceneGraph, known: set[str]) -> SceneGraph:
 class Episode:
     def __init__(self, world: Executor, detector: Detector, method: Method,
                  catalogue: Catalogue, perception: PerceptionSettings, timeout: float = 900.0,
-                 on_event: Event | None = None, max_failures: int = 5):
+                 on_event: Event | None = None, max_failures: int = 5,
+                 deadline: Deadline | None = None):
         self.world, self.detector, self.method = world, detector, method
         self.catalogue, self.perception, self.timeout = catalogue, perception, timeout
+        self.deadline = deadline or Deadline()  # the method's; set before each decision
+        self._start = time.perf_counter()
         self.max_failures = max_failures  # failed actions in a row before giving up
         self._failures_in_row = 0
         self._last_failure = ""
@@ -111,10 +123,15 @@ class Episode:
         r = self.result
         return r.planning_time + r.motion_time + r.robot_time
 
+    def _left(self) -> float:
+        """Seconds left of the timeout, on the episode's clock and on the wall clock."""
+        return self.timeout - max(self._elapsed(), time.perf_counter() - self._start)
+
     def _stop_reason(self) -> str | None:
-        """Why the episode must end before the goal: the timeout, or a robot that keeps failing
-        (a physical failure tends to repeat: the same plan fails the same way)."""
-        if self._elapsed() >= self.timeout:
+        """Why the episode must end before the goal: the timeout, or a robot (or a planner)
+        that keeps failing (a physical failure tends to repeat: the same plan fails the same
+        way)."""
+        if self._left() <= 0:
             return "timeout"
         if self._failures_in_row >= self.max_failures:
             return f"stuck: {self._failures_in_row} actions failed in a row ({self._last_failure})"
@@ -131,7 +148,7 @@ class Episode:
 
     def run(self, planner_calls: Callable[[], int]) -> EpisodeResult:
         r = self.result
-        start = time.perf_counter()
+        self._start = start = time.perf_counter()
         belief = self.perceive(None)
         r.items_total = len(belief.objects)
         self.emit("belief", {"belief": belief})
@@ -140,21 +157,18 @@ class Episode:
             if stop:
                 r.timed_out, r.stop_reason = stop == "timeout", stop
                 break
-            tick = time.perf_counter()
-            try:
-                decision = self.method.decide(belief)
-            except LesampleError as err:
-                r.planning_time += time.perf_counter() - tick
-                r.stop_reason = f"no plan: {err}"
-                break
-            r.planning_time += time.perf_counter() - tick
-            r.decisions += 1
+            decision = self._decide(belief)
+            if decision is None:
+                if r.stop_reason:
+                    break
+                continue
             self.emit("plan", {"decision": decision, "belief": belief})
             belief = self._act(belief, decision)
             belief = self.perceive(belief)
             r.items_total = max(r.items_total, len(belief.objects))
         else:
             r.stop_reason = "goal reached in the belief"
+        self.deadline.set(None)
         r.plan_calls = planner_calls()
         r.episode_time = self._elapsed()
         r.wall_time = time.perf_counter() - start
@@ -165,6 +179,30 @@ class Episode:
         r.items_total = max(r.items_total, len(true_scene.items))
         self.emit("done", {"result": r, "belief": belief})
         return r
+
+    def _decide(self, belief: Belief):
+        """The method's decision, within what is left of the timeout; None when it failed:
+        out of time (recorded, and the loop goes on to its stop checks) or with no plan at
+        all (``stop_reason`` set)."""
+        r = self.result
+        self.deadline.set(self._left())
+        tick = time.perf_counter()
+        try:
+            decision = self.method.decide(belief)
+        except PlannerTimeout as err:
+            r.failed_decisions += 1
+            self._failures_in_row += 1
+            self._last_failure = f"decision: {err}"
+            r.trace.append({"decision": "failed", "error": str(err), "exit_code": err.exit_code})
+            self.emit("timeout", {"error": err, "belief": belief})
+            return None
+        except LesampleError as err:
+            r.stop_reason = f"no plan: {err}"
+            return None
+        finally:
+            r.planning_time += time.perf_counter() - tick
+        r.decisions += 1
+        return decision
 
     def _act(self, belief: Belief, decision) -> Belief:
         """Execute the decision's actions until Validate fails, an action fails, the method's
@@ -196,6 +234,6 @@ class Episode:
                 break
             if decision.commit is not None and k + 1 >= decision.commit:
                 break
-            if self._elapsed() >= self.timeout:
+            if self._left() <= 0:
                 break
         return belief

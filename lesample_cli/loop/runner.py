@@ -48,14 +48,15 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> dict[st
     planner = TaskPlanner(config.planner, catalogue)
     try:
         ctx = MethodContext(planner, catalogue, np.random.default_rng(int(method_seed)),
-                            dict(config.method_options))
+                            dict(config.method_options), planner.deadline)
         episode = Episode(world, detector(config.perception)(), method(config.method)(ctx),
                           catalogue,
                           PerceptionSettings(config.entropy, config.noise, int(perception_seed),
                                              scene.box_slots),
                           timeout=config.timeout, on_event=on_event,
-                          max_failures=config.max_failures)
+                          max_failures=config.max_failures, deadline=planner.deadline)
         result = episode.run(lambda: planner.calls)
+        result.plan_call_times = [round(call.seconds, 5) for call in planner.log]
     finally:
         planner.close()
         world.close()
