@@ -12,12 +12,11 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
-import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from lesample.fd_wrapper.process import run
+from lesample.fd_wrapper.process import python_argv, run
 from lesample.errors import (NoPlanError, PDDLError, PlannerError, PlannerNotFound,
                                  PlannerOutOfMemory, PlannerTimeout, UnsolvableError)
 
@@ -106,13 +105,13 @@ def plan(domain: str | os.PathLike, problem: str | os.PathLike, *, search: str |
         if not path.is_file():
             raise PDDLError("no such PDDL file", source=str(path))
     with tempfile.TemporaryDirectory(prefix="lesample-fd-") as scratch:
-        argv = [sys.executable, str(driver_path)]
         # The driver applies the memory limit to each component and reports running out with
         # its own exit codes; the time limit is enforced here, on the whole process tree.
-        argv += ["--overall-memory-limit", f"{memory_limit_mb}M"] if memory_limit_mb else []
-        argv += ["--alias", alias] if alias else []
-        argv += [str(domain), str(problem)]
-        argv += [] if alias else ["--search", search or DEFAULT_SEARCH]
+        args = ["--overall-memory-limit", f"{memory_limit_mb}M"] if memory_limit_mb else []
+        args += ["--alias", alias] if alias else []
+        args += [str(domain), str(problem)]
+        args += [] if alias else ["--search", search or DEFAULT_SEARCH]
+        argv = python_argv(str(driver_path), args)  # its children die with lesample too
         done = run(argv, cwd=scratch, time_limit=time_limit)
         output = done.stdout + "\n" + done.stderr
         if done.timed_out:

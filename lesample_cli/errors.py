@@ -107,3 +107,9 @@ class BadArgument(LesampleError):
     print the usage too)."""
 
     exit_code = USAGE
+
+
+class WorkerDied(LesampleError):
+    """A bench worker process died under the bench (killed from outside)."""
+
+    exit_code = INTERRUPTED

@@ -1,7 +1,9 @@
 """The ``lesample`` command: one module per subcommand, imported only when it runs.
 
 Errors: library code raises LesampleError (which carries its exit code); here, and only here,
-it becomes one line on stderr and the process's exit status.
+it becomes one line on stderr and the process's exit status. SIGTERM and SIGHUP are raised as
+exceptions, as Ctrl-C is, so that every command ends its planner processes on the way out
+(exit 130, as for Ctrl-C).
 """
 
 from __future__ import annotations
@@ -63,10 +65,15 @@ class LazyGroup(click.Group):
             formatter.write_dl([(name, HELP.get(name, "")) for name in SUBCOMMANDS])
 
     def invoke(self, ctx: click.Context):
+        from lesample.fd_wrapper.process import Terminated, raise_on_termination
+
+        raise_on_termination()
         try:
             return super().invoke(ctx)
         except LesampleError as err:
             fail(str(err), err.exit_code)
+        except Terminated as err:
+            fail(f"interrupted ({err})", INTERRUPTED)
         except KeyboardInterrupt:
             fail("interrupted", INTERRUPTED)
         except BrokenPipeError:

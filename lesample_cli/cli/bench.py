@@ -46,6 +46,9 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
               show_default=True,
               help="Fast Downward: translator in the worker and only the search as a subprocess "
                    "(the same plans, ~4x faster calls), or the fast-downward.py driver.")
+@click.option("--search", default=None,
+              help="Fast Downward search string for every method [default: lazy greedy FF; "
+                   "astar(lmcut()) is optimal, affordable up to about 10 items].")
 @click.option("--plan-time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
               help="Seconds per plan call (a call that reaches it is a failed decision).")
 @click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
@@ -56,7 +59,7 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
               help="A method budget, e.g. pomcp-er.iterations=100 (JSON value).")
 @click.option("-o", "--output", required=True, help="Results file (JSON lines), appended to.")
 def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, perception, fd,
-          plan_time_limit, workers, ray_address, options, output) -> None:
+          search, plan_time_limit, workers, ray_address, options, output) -> None:
     """Run every method on every task of the protocol, each episode once.
 
     Each finished episode is appended at once to OUTPUT as one JSON line (the run record with
@@ -70,7 +73,7 @@ def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, percept
     from lesample.loop.planning import PlannerOptions
 
     protocol = ExperimentProtocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
-                        planner=PlannerOptions(inprocess=fd == "inprocess",
+                        planner=PlannerOptions(inprocess=fd == "inprocess", search=search,
                                                time_limit=plan_time_limit),
                         noises=_split(noise, list(NOISE_MODELS), "--noise"),
                         entropies=tuple(float(h) for h in _split(entropies)) or PRESETS[preset],

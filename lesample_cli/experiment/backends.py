@@ -7,10 +7,15 @@ at once, so only the parent process ever writes it.
 from __future__ import annotations
 
 import multiprocessing
+import os
+import signal
+import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Iterator
 
-from lesample.errors import MissingDependency
+from lesample.errors import MissingDependency, WorkerDied
+from lesample.fd_wrapper.process import die_with_parent, exit_on_termination
 from lesample.experiment.protocol import EpisodeSpec, ExperimentProtocol, run_spec
 
 Record = dict[str, Any]
@@ -23,21 +28,51 @@ def run_serial(protocol: ExperimentProtocol, specs: list[EpisodeSpec]) -> Iterat
 
 def run_processes(protocol: ExperimentProtocol, specs: list[EpisodeSpec], workers: int) -> Iterator[Record]:
     """``workers`` spawned processes; at most two episodes per worker are queued, so an
-    interrupt loses little work in flight."""
+    interrupt loses little work in flight.
+
+    No worker outlives the bench, and no planner a worker: a worker dies (SIGTERM, which ends
+    its planner call) when the bench dies, and is sent SIGTERM when the bench is interrupted.
+    A worker that dies breaks the pool: the others are ended and WorkerDied raised."""
     context = multiprocessing.get_context("spawn")
     todo = list(reversed(specs))
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        running = set()
-        try:
-            while todo or running:
-                while todo and len(running) < 2 * workers:
-                    running.add(pool.submit(run_spec, protocol, todo.pop()))
-                finished, running = wait(running, return_when=FIRST_COMPLETED)
-                for future in finished:
-                    yield future.result()
-        finally:
-            for future in running:
-                future.cancel()
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                               initializer=_worker_start, initargs=(os.getpid(),))
+    running: set = set()
+    try:
+        while todo or running:
+            while todo and len(running) < 2 * workers:
+                running.add(pool.submit(run_spec, protocol, todo.pop()))
+            finished, running = wait(running, return_when=FIRST_COMPLETED)
+            for future in finished:
+                yield future.result()
+    except BrokenProcessPool:
+        _end_workers(pool)
+        raise WorkerDied("a bench worker died (killed?); rerun the same command to resume: "
+                         "finished episodes are kept") from None
+    except BaseException:
+        _end_workers(pool)
+        raise
+    pool.shutdown()
+
+
+def _worker_start(parent: int) -> None:
+    """In each worker: die with the bench, by SIGTERM, on which it kills its planner first."""
+    exit_on_termination()
+    die_with_parent(signal.SIGTERM, parent)
+
+
+def _end_workers(pool: ProcessPoolExecutor, grace: float = 5.0) -> None:
+    """SIGTERM to every worker (each kills its planner on the way out), then wait for them."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for proc in processes:
+        if proc.is_alive():
+            proc.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
+    deadline = time.monotonic() + grace
+    for proc in processes:
+        proc.join(max(deadline - time.monotonic(), 0.0))
+        if proc.is_alive():
+            proc.kill()
 
 
 def run_ray(protocol: ExperimentProtocol, specs: list[EpisodeSpec], address: str,

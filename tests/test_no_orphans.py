@@ -1,0 +1,125 @@
+"""No orphans: SIGTERM, SIGHUP and SIGKILL to lesample commands, and a bench worker killed,
+leave no planner process behind. Each test's search string carries its own marker, so other
+planners on the machine are not mistaken for survivors; each first waits until the marked
+planner runs, so that the signal meets it."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from lesample import errors
+from tests.conftest import run_cli
+from tests.processes import downward_processes
+
+LESAMPLE = [sys.executable, "-m", "lesample"]
+
+
+def slow(marker: int) -> str:
+    """An exhaustive search on 20 items: minutes, unless something ends it; silent, so that no
+    broken pipe (SIGPIPE) ends it for us."""
+    return f"astar(blind(),bound={marker},verbosity=silent)"
+
+
+@pytest.fixture(scope="module")
+def scene20(tmp_path_factory) -> str:
+    path = tmp_path_factory.mktemp("scene") / "s20.yaml"
+    done = run_cli("scene", "generate", "--items", "20", "--heavy", "9", "--slots", "3x3",
+                   "--stacks", "3", "--seed", "4", "-o", path)
+    assert done.returncode == 0, done.stderr
+    return str(path)
+
+
+def wait_for_planner(marker: str, proc: subprocess.Popen, seconds: float = 30) -> list:
+    """The (pid, command) of the search binaries carrying ``marker``, once there is one."""
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline and proc.poll() is None:
+        found = [p for p in downward_processes(marker) if "bin/downward" in p[1]]
+        if found:
+            return found
+        time.sleep(0.05)
+    raise AssertionError(f"no planner with {marker} started")
+
+
+def survivors(marker: str) -> list:
+    time.sleep(0.3)
+    return downward_processes(marker)
+
+
+def start(args: list[str], prefix: list[str] = ()) -> subprocess.Popen:
+    return subprocess.Popen([*prefix, *LESAMPLE, *args], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def test_timeout_sigterm_to_loop_leaves_no_planner(scene20):
+    search = slow(987601)
+    proc = start(["loop", "--scene", scene20, "--entropy", "0.3", "--sim", "symbolic",
+                  "--search", search, "-q"], ["timeout", "-s", "TERM", "5"])
+    wait_for_planner(search, proc)
+    _, stderr = proc.communicate(timeout=30)
+    assert proc.returncode == 124  # timeout's code: it sent SIGTERM
+    assert stderr.strip() == "lesample: error: interrupted (SIGTERM)"
+    assert survivors(search) == []
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_timeout_sigterm_to_bench_leaves_no_planner_and_no_worker(scene20, tmp_path, workers):
+    search = slow(987610 + int(workers))
+    proc = start(["bench", "--methods", "lesample,ffreplan", "--scenes", scene20,
+                  "--entropies", "0.3", "--runs", "1", "--workers", workers, "--search", search,
+                  "-o", str(tmp_path / "r.jsonl")], ["timeout", "-s", "TERM", "6"])
+    wait_for_planner(search, proc)
+    _, stderr = proc.communicate(timeout=30)
+    assert proc.returncode == 124
+    assert stderr.strip().endswith("lesample: error: interrupted (SIGTERM)")
+    assert survivors(search) == []
+    assert downward_processes(str(tmp_path / "r.jsonl")) == []
+
+
+def test_a_killed_bench_worker_takes_its_planner_with_it(scene20, tmp_path):
+    search = slow(987620)
+    proc = start(["bench", "--methods", "lesample,ffreplan", "--scenes", scene20,
+                  "--entropies", "0.3", "--runs", "1", "--workers", "2", "--search", search,
+                  "-o", str(tmp_path / "r.jsonl")])
+    planner = wait_for_planner(search, proc)[0][0]
+    worker = int(Path(f"/proc/{planner}/stat").read_text().rsplit(")", 1)[1].split()[1])
+    assert worker != proc.pid
+    os.kill(worker, signal.SIGKILL)
+    _, stderr = proc.communicate(timeout=30)
+    assert proc.returncode == errors.INTERRUPTED
+    assert stderr.strip().splitlines()[-1].startswith("lesample: error: a bench worker died")
+    assert survivors(search) == []
+
+
+def test_sigkill_to_plan_ends_the_drivers_children(scene20, tmp_path):
+    """``lesample plan`` runs FD's driver, which runs the translator and the search: they die
+    with lesample even when it cannot clean up (SIGKILL)."""
+    problem = tmp_path / "p20.pddl"
+    belief = run_cli("perceive", "--scene", scene20, "--entropy", "0.1").stdout
+    problem.write_text(run_cli("sample", "-", "-o", "-", stdin=belief).stdout)
+    search = slow(987630)
+    proc = start(["plan", str(problem), "--search", search, "-o", str(tmp_path / "plan.txt")])
+    wait_for_planner(search, proc)  # the search binary, the driver's grandchild
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=10)
+    assert survivors(search) == []
+
+
+def test_sighup_to_plan_is_exit_130_and_no_planner(scene20, tmp_path):
+    problem = tmp_path / "p20.pddl"
+    belief = run_cli("perceive", "--scene", scene20, "--entropy", "0.1").stdout
+    problem.write_text(run_cli("sample", "-", "-o", "-", stdin=belief).stdout)
+    search = slow(987640)
+    proc = start(["plan", str(problem), "--search", search])
+    wait_for_planner(search, proc)
+    proc.send_signal(signal.SIGHUP)
+    _, stderr = proc.communicate(timeout=20)
+    assert proc.returncode == errors.INTERRUPTED
+    assert stderr.strip() == "lesample: error: interrupted (SIGHUP)"
+    assert survivors(search) == []
