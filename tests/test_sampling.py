@@ -1,6 +1,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from lesample.core.belief import Belief, ObjectBelief
 from lesample.core.sampling import argmax, probability, ranked, sample
@@ -63,3 +64,70 @@ def test_most_probable_feasible_respects_the_box_slots():
     brute = max(feasible, key=lambda h: probability(b, h))
     assert best == brute
     assert sum(c in heavy for c in best.values()) <= 2
+
+
+def _brute_conditional(b, heavy, graph):
+    """Every hypothesis's probability given that its goal is reachable, by enumeration."""
+    from itertools import product
+
+    from lesample.domains.grocery import hypothesis_feasible
+
+    table = {}
+    for combo in product(b.classes, repeat=len(b.objects)):
+        hypothesis = dict(zip(b.ids(), combo))
+        if hypothesis_feasible(graph, hypothesis, heavy):
+            table[combo] = probability(b, hypothesis)
+    total = sum(table.values())
+    return {k: v / total for k, v in table.items() if v > 0}
+
+
+@pytest.mark.parametrize("packed", [False, True])
+def test_feasible_sampling_is_the_belief_conditioned_on_a_reachable_goal(packed):
+    """The exact draw equals rejection sampling's distribution: chi-square against the
+    enumerated conditional distribution (4 objects, 3 classes, 2 of them heavy, 1 or 2 slots)."""
+    from lesample.domains.grocery import sample_feasible
+
+    heavy = {"a", "b"}
+    rows = [(0.5, 0.3, 0.2), (0.6, 0.1, 0.3), (0.2, 0.45, 0.35), (0.1, 0.3, 0.6)]
+    support = {f"o{k}": "table" for k in range(4)}
+    if packed:
+        support["o3"] = "box"
+    graph = SceneGraph(support, {"o3": 1} if packed else {}, 2 if packed else 1)
+    b = Belief(CLASSES, tuple(ObjectBelief(f"o{k}", r) for k, r in enumerate(rows)), graph)
+    expected = _brute_conditional(b, heavy, graph)
+    rng = np.random.default_rng(7)
+    n = 20000
+    counts = {}
+    for _ in range(n):
+        draw = sample_feasible(graph, CLASSES, {o.id: o.probs for o in b.objects}, heavy, rng)
+        key = tuple(draw[o] for o in b.ids())
+        counts[key] = counts.get(key, 0) + 1
+    assert set(counts) <= set(expected)
+    chi2 = sum((counts.get(k, 0) - n * p) ** 2 / (n * p) for k, p in expected.items())
+    dof = len(expected) - 1
+    assert chi2 < dof + 4 * math.sqrt(2 * dof)  # about p = 0.001 for these dof
+
+
+def test_feasible_sampling_needs_no_redraws_when_reachable_draws_are_rare():
+    """50 objects, each heavy with probability 0.9, 9 slots: a plain draw is reachable about
+    once in 10^30 draws; the exact one always is, and follows the belief within the bound."""
+    from lesample.domains.grocery import hypothesis_feasible, sample_feasible
+
+    heavy = {"a", "b"}
+    ids = [f"o{k}" for k in range(50)]
+    graph = SceneGraph({o: "table" for o in ids}, {}, 9)
+    probs = {o: (0.45, 0.45, 0.1) for o in ids}
+    rng = np.random.default_rng(3)
+    draws = [sample_feasible(graph, CLASSES, probs, heavy, rng) for _ in range(200)]
+    assert all(hypothesis_feasible(graph, d, heavy) for d in draws)
+    counts = [sum(c in heavy for c in d.values()) for d in draws]
+    assert max(counts) == 9 and np.mean(counts) > 8.5  # the mass sits at the bound
+    assert {d["o0"] for d in draws} == {"a", "b", "c"}
+
+
+def test_feasible_sampling_says_none_when_nothing_is_reachable():
+    from lesample.domains.grocery import sample_feasible
+
+    graph = SceneGraph({"o0": "table", "o1": "table"}, {}, 1)
+    probs = {"o0": (1.0, 0.0, 0.0), "o1": (0.0, 1.0, 0.0)}  # both heavy, one slot
+    assert sample_feasible(graph, CLASSES, probs, {"a", "b"}, np.random.default_rng(0)) is None

@@ -7,7 +7,9 @@ unsolvable by exhausting the state space.
 from __future__ import annotations
 
 import math
-from typing import AbstractSet, Mapping
+from typing import AbstractSet, Mapping, Sequence
+
+import numpy as np
 
 from lesample.core.scenegraph import SceneGraph
 
@@ -59,3 +61,67 @@ def most_probable_feasible(graph: SceneGraph, probs: Mapping[str, Mapping[str, f
     if not feasible(graph, heavy) or any(best[o][w][1] is None for o, w in heavy.items()):
         return None
     return {o: best[o][w][1] for o, w in heavy.items()}  # type: ignore[misc]
+
+
+def heavy_count_bounds(graph: SceneGraph) -> tuple[int, int]:
+    """The numbers of heavy items for which the goal is reachable (``feasible``): at most one
+    per box slot, and at least one unless something is packed already (light items rest only on
+    packed items; with no light item either, all of them are heavy and the bound holds)."""
+    packed = any(graph.is_packed(o) for o in graph.objects)
+    return (0 if packed or not graph.objects else 1), graph.box_slots
+
+
+def sample_feasible(graph: SceneGraph, classes: Sequence[str],
+                    probs: Mapping[str, Sequence[float]], heavy_classes: AbstractSet[str],
+                    rng: np.random.Generator) -> dict[str, str] | None:
+    """One draw from the per-object beliefs ``probs`` (object id -> probabilities aligned with
+    ``classes``) conditioned on the goal being reachable; None if no reachable hypothesis has
+    any probability.
+
+    The same distribution as drawing and redrawing until ``feasible`` (rejection sampling), in
+    O(N x slots) time however improbable a reachable draw is: reachability depends only on how
+    many objects are heavy, so each object's weight is drawn in turn with the probability that
+    the objects after it can still bring the count into bounds (the Poisson-binomial tail), and
+    then its class from its belief restricted to that weight.
+    """
+    objs = list(probs)
+    heavy_mask = np.array([c in heavy_classes for c in classes])
+    rows = np.array([probs[o] for o in objs], dtype=float).reshape(len(objs), len(classes))
+    q = rows[:, heavy_mask].sum(axis=1)  # P(object i is heavy)
+    lo, hi = heavy_count_bounds(graph)
+    tail = _count_tails(q, hi)  # tail[i][k]: P(exactly k heavy among objects i.., k <= hi)
+    count, weights = 0, []
+    for i in range(len(objs)):
+        heavy_ok = q[i] * _within(tail[i + 1], lo - count - 1, hi - count - 1)
+        light_ok = (1.0 - q[i]) * _within(tail[i + 1], lo - count, hi - count)
+        if heavy_ok + light_ok <= 0.0:
+            return None
+        heavy = rng.random() * (heavy_ok + light_ok) < heavy_ok
+        weights.append(heavy)
+        count += heavy
+    hypothesis = {}
+    for obj, row, heavy in zip(objs, rows, weights):
+        restricted = np.where(heavy_mask == heavy, row, 0.0)
+        hypothesis[obj] = classes[int(np.searchsorted(np.cumsum(restricted),
+                                                      rng.random() * restricted.sum(),
+                                                      side="right").clip(0, len(classes) - 1))]
+    return hypothesis
+
+
+def _count_tails(q: np.ndarray, hi: int) -> list[np.ndarray]:
+    """For each i, the distribution of the number of heavy objects among i.. (truncated at
+    hi + 1 entries: more than hi is never in bounds)."""
+    tails = [np.zeros(hi + 1)]
+    tails[0][0] = 1.0
+    for p in q[::-1]:
+        prev = tails[-1]
+        nxt = prev * (1.0 - p)
+        nxt[1:] += prev[:-1] * p
+        tails.append(nxt)
+    return tails[::-1]
+
+
+def _within(dist: np.ndarray, lo: int, hi: int) -> float:
+    """P(lo <= K <= hi) for K distributed as ``dist`` (indices 0..len-1)."""
+    lo, hi = max(lo, 0), min(hi, len(dist) - 1)
+    return float(dist[lo:hi + 1].sum()) if lo <= hi else 0.0

@@ -17,6 +17,7 @@ the first free slot is offered. What is left to decide is the order of the picks
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import AbstractSet, Mapping
 
@@ -40,7 +41,11 @@ class PackingState:
                 self.classes)
 
     def cls(self, obj: str) -> str:
-        return dict(self.classes)[obj]
+        return self._class_of[obj]
+
+    @functools.cached_property
+    def _class_of(self) -> dict[str, str]:
+        return dict(self.classes)
 
 
 @dataclass(frozen=True)

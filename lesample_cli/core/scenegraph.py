@@ -8,6 +8,7 @@ another object, or the robot's hand.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Mapping
 
@@ -29,29 +30,51 @@ class SceneGraph:
     def objects(self) -> tuple[str, ...]:
         return tuple(self.support)
 
+    @functools.cached_property
+    def _above(self) -> dict[str, str]:
+        """support -> the object resting on it (the first, if a malformed graph has more);
+        computed once per graph, which never changes (``moved`` makes a new one)."""
+        index: dict[str, str] = {}
+        for obj, below in self.support.items():
+            index.setdefault(below, obj)
+        return index
+
     def above(self, obj: str) -> str | None:
         """The object resting directly on ``obj``, if any."""
-        return next((o for o, s in self.support.items() if s == obj), None)
+        return self._above.get(obj)
 
     def is_clear(self, obj: str) -> bool:
         return self.above(obj) is None
 
     @property
     def held(self) -> str | None:
-        return next((o for o, s in self.support.items() if s == HAND), None)
+        return self._above.get(HAND)
 
     def is_packed(self, obj: str) -> bool:
         """In the box: on the box floor, or on a stack that stands on it."""
-        seen = set()
+        memo = self._packed
+        if obj in memo:
+            return memo[obj]
+        chain, seen, packed = [], set(), False
         while obj not in seen:
+            if obj in memo:
+                packed = memo[obj]
+                break
             seen.add(obj)
+            chain.append(obj)
             below = self.support[obj]
-            if below == BOX:
-                return True
-            if below in (TABLE, HAND):
-                return False
+            if below in (BOX, TABLE, HAND):
+                packed = below == BOX
+                break
             obj = below
-        return False
+        for item in chain:  # a cycle (never in a checked graph) is not packed, as before
+            memo[item] = packed
+        return packed
+
+    @functools.cached_property
+    def _packed(self) -> dict[str, bool]:
+        """is_packed's answers so far (a graph never changes)."""
+        return {}
 
     def free_slots(self) -> list[int]:
         taken = set(self.slot.values())

@@ -16,7 +16,7 @@ import itertools
 import numpy as np
 
 from lesample.core.belief import Belief
-from lesample.domains.grocery import Action
+from lesample.domains.grocery import Action, sample_feasible
 from lesample.methods.base import Decision, MethodContext, plan_first_solvable
 from lesample.core.sampling import Hypothesis, ranked
 from lesample.loop.world import Observation
@@ -45,6 +45,10 @@ class ObjectParticles:
     def draw(self, rng: np.random.Generator) -> str:
         return self.classes[int(rng.choice(len(self.classes), p=self.weights))]
 
+    def distribution(self, names: tuple[str, ...]) -> tuple[float, ...]:
+        """The particles' weight on each of ``names``."""
+        return tuple(float(self.weights[[c == n for c in self.classes]].sum()) for n in names)
+
 
 class BPStream:
     name = "bpstream"
@@ -64,16 +68,22 @@ class BPStream:
             if obj.observed:
                 self.particles[obj.id].observe(belief.top(obj.id))
 
-    def _draw(self, belief: Belief) -> Hypothesis:
-        return {o: self.particles[o].draw(self.ctx.rng) for o in belief.ids()}
+    def _draw(self, belief: Belief) -> Hypothesis | None:
+        """One particle per object, by weight, conditioned on the goal being reachable (the
+        redraw of an unreachable draw, done exactly: ``sample_feasible``)."""
+        probs = {o: self.particles[o].distribution(belief.classes) for o in belief.ids()}
+        return sample_feasible(belief.graph, belief.classes, probs,
+                               self.ctx.catalogue.heavy_classes, self.ctx.rng)
 
     def decide(self, belief: Belief) -> Decision:
         """A scene graph drawn from the particles, planned for; only its first action counts.
-        Draws whose goal is unreachable are redrawn, then the belief's most probable
-        solvable hypotheses are tried (as LESAMPLE does)."""
+        Draws the planner rejects are redrawn, then the belief's most probable solvable
+        hypotheses are tried (as LESAMPLE does)."""
         self._sync(belief)
         draws = int(self.options["draws"])
-        hypotheses = itertools.chain((self._draw(belief) for _ in range(draws)), ranked(belief))
+        drawn = (self._draw(belief) for _ in range(draws))
+        hypotheses = itertools.chain(itertools.takewhile(lambda d: d is not None, drawn),
+                                     ranked(belief))
         return plan_first_solvable(self.ctx, belief, hypotheses, limit=draws + 1000, commit=1)
 
     def update(self, belief: Belief, action: Action, observation: Observation) -> None:

@@ -6,12 +6,12 @@ from __future__ import annotations
 import itertools
 
 from lesample.core.belief import Belief, class_probs
-from lesample.domains.grocery import Action, most_probable_feasible
+from lesample.domains.grocery import Action, most_probable_feasible, sample_feasible
 from lesample.methods.base import Decision, MethodContext, plan_first_solvable
-from lesample.core.sampling import ranked, sample
+from lesample.core.sampling import ranked
 from lesample.loop.world import Observation
 
-MAX_DRAWS = 200  # weighted draws before falling back to the most probable solvable hypotheses
+MAX_DRAWS = 200  # draws the planner may reject before the most probable solvable hypotheses
 
 
 class LESample:
@@ -23,10 +23,14 @@ class LESample:
     def decide(self, belief: Belief) -> Decision:
         """Psi_s <- sample from B(Psi); pi <- FastDownward(Psi_s, G).
 
-        Draws are rejected while their goal is unreachable, which samples from the belief
-        conditioned on the task being solvable (the paper does not say what it does then).
+        A draw whose goal is unreachable would be redrawn (the paper does not say what it does
+        then); ``sample_feasible`` draws from that conditional distribution directly, so the
+        redrawing costs nothing however many objects are uncertain.
         """
-        draws = (sample(belief, self.ctx.rng) for _ in range(MAX_DRAWS))
+        draws = (sample_feasible(belief.graph, belief.classes, dict(zip(belief.ids(), (
+            o.probs for o in belief.objects))), self.ctx.catalogue.heavy_classes, self.ctx.rng)
+            for _ in range(MAX_DRAWS))
+        draws = itertools.takewhile(lambda d: d is not None, draws)  # None: none reachable
         best = most_probable_feasible(belief.graph, class_probs(belief),
                                       self.ctx.catalogue.heavy_classes)
         fallback = itertools.chain([best] if best else [], ranked(belief))

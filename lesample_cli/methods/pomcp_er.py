@@ -28,6 +28,9 @@ class POMCPER:
     name = "pomcp-er"
 
     def __init__(self, ctx: MethodContext):
+        from lesample.methods import _pomdp_py  # here, not in the first decision's time
+
+        self.adapter = _pomdp_py
         self.ctx = ctx
         self.options = {**DEFAULTS, **ctx.options}
         self.model = PackingModel(ctx.catalogue.heavy_classes, bool(self.options["preferred"]))
@@ -35,11 +38,9 @@ class POMCPER:
         self.searches: list[tuple[int, float]] = []  # (simulations, seconds) per decision
 
     def decide(self, belief: Belief) -> Decision:
-        from lesample.methods import _pomdp_py
-
         particles = self.particles.sync(belief)
         states = [self.model.state(belief.graph, p) for p in particles]
-        action = self._search(_pomdp_py, _pomdp_py.agent(self.model, states, self.ctx.rng))
+        action = self._search(self.adapter, self.adapter.agent(self.model, states, self.ctx.rng))
         return Decision(self.particles.mode(belief), [action.action], commit=1)
 
     def _search(self, adapter, agent):
