@@ -12,17 +12,21 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
-import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from lesample.fd_wrapper.process import run
+from lesample.fd_wrapper.process import python_argv, run
 from lesample.errors import (NoPlanError, PDDLError, PlannerError, PlannerNotFound,
                                  PlannerOutOfMemory, PlannerTimeout, UnsolvableError)
 
 ENV_DRIVER = "LESAMPLE_FAST_DOWNWARD"
-DEFAULT_SEARCH = "astar(lmcut())"  # optimal, so action counts compare across methods
+# Lazy greedy best-first search with the FF heuristic and its preferred operators (the paper's
+# authors' "ff-lazy"): milliseconds at 50 grocery items, where A* with LM-cut ("astar(lmcut())",
+# optimal) finds nothing in minutes above 10; on the shipped 8-item scenes it gives the optimal
+# action count for every hypothesis the loop draws (docs/scale.md, tests/test_default_search.py).
+DEFAULT_SEARCH = "let(h,ff(),lazy_greedy([h],preferred=[h]))"
+OPTIMAL_SEARCH = "astar(lmcut())"
 
 # Fast Downward driver exit codes (driver/returncodes.py)
 FD_PLAN_FOUND = {0, 1, 2, 3}
@@ -101,13 +105,13 @@ def plan(domain: str | os.PathLike, problem: str | os.PathLike, *, search: str |
         if not path.is_file():
             raise PDDLError("no such PDDL file", source=str(path))
     with tempfile.TemporaryDirectory(prefix="lesample-fd-") as scratch:
-        argv = [sys.executable, str(driver_path)]
         # The driver applies the memory limit to each component and reports running out with
         # its own exit codes; the time limit is enforced here, on the whole process tree.
-        argv += ["--overall-memory-limit", f"{memory_limit_mb}M"] if memory_limit_mb else []
-        argv += ["--alias", alias] if alias else []
-        argv += [str(domain), str(problem)]
-        argv += [] if alias else ["--search", search or DEFAULT_SEARCH]
+        args = ["--overall-memory-limit", f"{memory_limit_mb}M"] if memory_limit_mb else []
+        args += ["--alias", alias] if alias else []
+        args += [str(domain), str(problem)]
+        args += [] if alias else ["--search", search or DEFAULT_SEARCH]
+        argv = python_argv(str(driver_path), args)  # its children die with lesample too
         done = run(argv, cwd=scratch, time_limit=time_limit)
         output = done.stdout + "\n" + done.stderr
         if done.timed_out:

@@ -52,8 +52,8 @@ def test_task_planner_uses_the_inprocess_path_when_asked(catalogue):
     """Same plan lengths, and each path ran what it says: the in-process path starts only the
     ``downward`` search binary, the driver path a ``fast-downward.py`` process."""
     scene = load_scene("s1", catalogue)
-    fast = TaskPlanner(PlannerOptions(inprocess=True), catalogue)
-    slow = TaskPlanner(PlannerOptions(), catalogue)
+    fast = TaskPlanner(PlannerOptions(inprocess=True, translator="fd"), catalogue)
+    slow = TaskPlanner(PlannerOptions(inprocess=False), catalogue)
     assert len(fast.solve(scene.graph, scene.classes)) == len(slow.solve(scene.graph, scene.classes))
     assert Path(fast.last.command[0]).name == "downward"
     assert not any(arg.endswith("fast-downward.py") for arg in fast.last.command)

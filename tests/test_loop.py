@@ -116,10 +116,11 @@ def test_put_back_costs_two_actions_per_failed_validate():
     put_back = run_episode(EpisodeConfig(scene="s1", entropy=0.3, noise="swap", seed=seed,
                                          recovery="put-back", method="ffreplan")).result
     assert put_back["mistakes"] == 1 and put_back["recoveries"] == 1 and put_back["success"]
-    assert put_back["actions"] >= held["actions"] + 2
     recovery = [s for s in put_back["trace"] if s.get("recovery") == "put-back"]
     assert len(recovery) == 1 and recovery[0]["action"].startswith("(put-down")
-    assert put_back["wasted_actions"] >= 2
+    # the put-down and the second pick of the same item, over the fewest actions
+    assert put_back["wasted_actions"] >= 2 and put_back["actions"] >= put_back["fewest_actions"] + 2
+    assert held["recoveries"] == 0 and not any(s.get("recovery") for s in held["trace"])
 
 
 def test_no_mistake_wastes_no_action():

@@ -48,6 +48,11 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
 @sim_option("symbolic")
 @perception_option("synthetic")
 @fd_option
+@click.option("--search", default=None,
+              help="Fast Downward search string for every method [default: lazy greedy FF; "
+                   "astar(lmcut()) is optimal, affordable up to about 10 items].")
+@click.option("--plan-time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Seconds per plan call (a call that reaches it is a failed decision).")
 @click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
               help="Local worker processes.")
 @click.option("--ray", "ray_address", default=None,
@@ -56,7 +61,8 @@ def _split(value: str | None, known: list[str] | None = None, name: str = "") ->
               help="A method budget, e.g. pomcp-er.iterations=100 (JSON value).")
 @click.option("-o", "--output", required=True, help="Results file (JSON lines), appended to.")
 def bench(methods, scenes, preset, entropies, noise, wrong_tops, recoveries, runs, timeout, sim,
-          perception, fd, workers, ray_address, options, output) -> None:
+          perception, fd, search, plan_time_limit, workers, ray_address, options,
+          output) -> None:
     """Run every method on every task of the protocol, each episode once.
 
     Each finished episode is appended at once to OUTPUT as one JSON line (the run record with
@@ -71,7 +77,8 @@ def bench(methods, scenes, preset, entropies, noise, wrong_tops, recoveries, run
 
     perception = world_perception(sim, perception)
     protocol = ExperimentProtocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
-                        planner=PlannerOptions(inprocess=fd == "inprocess"),
+                        planner=PlannerOptions(inprocess=fd == "inprocess", search=search,
+                                               time_limit=plan_time_limit),
                         noises=_split(noise, list(NOISE_MODELS), "--noise"),
                         wrong_tops=_fractions(wrong_tops, "--wrong-top") or (None,),
                         recoveries=_split(recoveries, list(RECOVERIES), "--recovery"),

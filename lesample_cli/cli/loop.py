@@ -26,7 +26,15 @@ from lesample.loop.planning import PlannerOptions
 @perception_option(None)
 @click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=900.0,
               show_default=True,
-              help="Seconds of episode time (planning + motion planning + robot time).")
+              help="Seconds of episode time (planning + motion planning + robot time), and of "
+                   "wall time: no plan call runs past it.")
+@click.option("--plan-time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Seconds per plan call; a call that reaches it is a failed decision "
+                   "(recorded in the run record), and the loop goes on.")
+@click.option("--translator", type=click.Choice(["direct", "fd"]), default="direct",
+              show_default=True,
+              help="direct: the grocery task written as SAS+ by lesample; fd: Fast Downward's "
+                   "translator on the PDDL problem (the same optimal costs, slower).")
 @click.option("--json-out", default=None, help="Write the run record (JSON) here.")
 @click.option("--search", default=None, help="Fast Downward search string.")
 @click.option("--alias", default=None, help="Fast Downward alias instead of --search.")
@@ -35,10 +43,10 @@ from lesample.loop.planning import PlannerOptions
 @view_options
 @click.option("--quiet", "-q", is_flag=True, help="Only the summary.")
 def loop(scene: str, entropy: float, method: str, noise: str, wrong_top: float | None,
-         recovery: str, seed: int, sim: str,
-         perception: str | None, timeout: float, json_out: str | None, search: str | None,
-         alias: str | None, driver: str | None, fd: str, gui: bool, record: str | None,
-         snapshot: str | None, quiet: bool) -> None:
+         recovery: str, seed: int, sim: str, perception: str | None, timeout: float,
+         plan_time_limit: float | None, translator: str, json_out: str | None,
+         search: str | None, alias: str | None, driver: str | None, fd: str, gui: bool,
+         record: str | None, snapshot: str | None, quiet: bool) -> None:
     """Pack a scene with a method, replanning after every failed Validate.
 
     Perceive, sample, plan (Fast Downward), execute and validate, update the belief, replan,
@@ -56,7 +64,9 @@ def loop(scene: str, entropy: float, method: str, noise: str, wrong_top: float |
                            wrong_top=wrong_top, recovery=recovery,
                            sim=sim, perception=perception, timeout=timeout,
                            planner=PlannerOptions(search=search, alias=alias, driver=driver,
-                                                  inprocess=fd == "inprocess"),
+                                                  inprocess=fd == "inprocess",
+                                                  time_limit=plan_time_limit,
+                                                  translator=translator),
                            sim_options=sim_options)
     console = Console(stderr=True)
     title = f"{method} on {scene}  H = {entropy}"

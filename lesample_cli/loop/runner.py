@@ -50,19 +50,20 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> RunReco
     planner = TaskPlanner(config.planner, catalogue)
     try:
         ctx = MethodContext(planner, catalogue, np.random.default_rng(int(method_seed)),
-                            dict(config.method_options))
+                            dict(config.method_options), planner.deadline)
         episode = Episode(world, detector(config.perception)(), method(config.method)(ctx),
                           catalogue,
                           PerceptionSettings(config.entropy, config.noise, int(perception_seed),
                                              scene.box_slots, config.wrong_top),
                           recovery=config.recovery,
                           timeout=config.timeout, on_event=on_event,
-                          max_failures=config.max_failures)
+                          max_failures=config.max_failures, deadline=planner.deadline)
         result = episode.run(lambda: planner.calls)
         heavy = {o: catalogue.is_heavy(c) for o, c in scene.classes.items()}
         result.fewest_actions = fewest_actions(scene.graph, heavy)
         if result.fewest_actions is not None:
             result.wasted_actions = result.actions - result.fewest_actions
+        result.plan_call_times = [round(call.seconds, 5) for call in planner.log]
     finally:
         planner.close()
         world.close()

@@ -19,8 +19,9 @@ class LESample:
     def decide(self, belief: Belief) -> Decision:
         """Psi_s <- sample from B(Psi); pi <- FastDownward(Psi_s, G).
 
-        Draws are rejected while their goal is unreachable, which samples from the belief
-        conditioned on the task being solvable (the paper does not say what it does then).
+        A draw whose goal is unreachable would be redrawn (the paper does not say what it does
+        then); ``sample_feasible`` draws from that conditional distribution directly, so the
+        redrawing costs nothing however many objects are uncertain.
         """
         candidates = hypotheses(belief, self.ctx.catalogue.heavy_classes, "sample", self.ctx.rng)
         return plan_first_solvable(self.ctx, belief, candidates)
