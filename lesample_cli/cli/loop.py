@@ -36,6 +36,9 @@ from lesample.loop.planning import PlannerOptions
               help="direct: the grocery task written as SAS+ by lesample; fd: Fast Downward's "
                    "translator on the PDDL problem (the same optimal costs, slower).")
 @click.option("--json-out", default=None, help="Write the run record (JSON) here.")
+@click.option("--calibration", default=None, metavar="FILE",
+              help="weightwise: start from the detector calibration in FILE (if it exists) and "
+                   "write the updated one back after every pick.")
 @click.option("--search", default=None, help="Fast Downward search string.")
 @click.option("--alias", default=None, help="Fast Downward alias instead of --search.")
 @click.option("--planner", "driver", default=None, help="A fast-downward.py to use.")
@@ -45,6 +48,7 @@ from lesample.loop.planning import PlannerOptions
 def loop(scene: str, entropy: float, method: str, noise: str, wrong_top: float | None,
          recovery: str, seed: int, sim: str, perception: str | None, timeout: float,
          plan_time_limit: float | None, translator: str, json_out: str | None,
+         calibration: str | None,
          search: str | None, alias: str | None, driver: str | None, fd: str, gui: bool,
          record: str | None, snapshot: str | None, quiet: bool) -> None:
     """Pack a scene with a method, replanning after every failed Validate.
@@ -67,7 +71,8 @@ def loop(scene: str, entropy: float, method: str, noise: str, wrong_top: float |
                                                   inprocess=fd == "inprocess",
                                                   time_limit=plan_time_limit,
                                                   translator=translator),
-                           sim_options=sim_options)
+                           sim_options=sim_options,
+                           method_options=_calibration_options(method, calibration))
     console = Console(stderr=True)
     title = f"{method} on {scene}  H = {entropy}"
     if quiet:
@@ -80,3 +85,14 @@ def loop(scene: str, entropy: float, method: str, noise: str, wrong_top: float |
     Console().print(summary_table(record_))
     if not record_.succeeded:
         click.get_current_context().exit(errors.GOAL_NOT_REACHED)
+
+
+def _calibration_options(method: str, calibration: str | None) -> dict:
+    if calibration is None:
+        return {}
+    if method != "weightwise":
+        raise click.UsageError("--calibration is for --method weightwise (it learns one)")
+    from pathlib import Path
+
+    return {"calibration": calibration if Path(calibration).is_file() else None,
+            "save": calibration}

@@ -236,7 +236,8 @@ class Episode:
                 r.trace.append(step)
                 self.emit("failure", {"action": action, "observation": obs, "belief": belief})
                 break
-            valid = validate(decision.hypothesis, action, obs)
+            valid = validate(decision.hypothesis, action, obs,
+                             self.catalogue.heavy_classes if decision.by_weight else None)
             if action.is_pick and obs.picked_class is not None:
                 belief = belief.collapse(action.obj, obs.picked_class)
                 step.update(observed=obs.picked_class, expected=(decision.hypothesis or {}).get(action.obj),

@@ -4,7 +4,7 @@ loop does the same inside an episode, with replanning)."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import AbstractSet, Any
 
 from lesample.domains.grocery import Action
 from lesample.loop.world import Executor, Observation
@@ -12,11 +12,19 @@ from lesample.loop.world import Executor, Observation
 FORMAT = "lesample-observation"
 
 
-def validate(hypothesis: dict[str, str] | None, action: Action, obs: Observation) -> bool:
-    """Validate(Psi_s, a, Phi): after a pick, is the object in hand what the sample said?"""
+def validate(hypothesis: dict[str, str] | None, action: Action, obs: Observation,
+             heavy_classes: AbstractSet[str] | None = None) -> bool:
+    """Validate(Psi_s, a, Phi): after a pick, is the object in hand what the sample said? With
+    ``heavy_classes``, only its weight is compared. An object the hypothesis does not name
+    was claimed nothing, so it cannot be a mistake."""
     if hypothesis is None or not action.is_pick or obs.picked_class is None:
         return True
-    return obs.picked_class == hypothesis.get(action.obj)
+    claimed = hypothesis.get(action.obj)
+    if claimed is None:
+        return True
+    if heavy_classes is not None:
+        return (claimed in heavy_classes) == (obs.picked_class in heavy_classes)
+    return obs.picked_class == claimed
 
 
 @dataclass

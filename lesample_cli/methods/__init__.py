@@ -41,6 +41,9 @@ METHODS: dict[str, MethodEntry] = {
     "pomcp-er": MethodEntry("lesample.methods.pomcp_er:POMCPER", "POMCP-ER",
                             "pomdp-py's POMCP with the paper's episodic rewards",
                             (900.0, 539.9, 1.0)),
+    "weightwise": MethodEntry("lesample.methods.weightwise:WeightWise", "WEIGHTWISE",
+                              "plan by calibrated weights, pick uncertain items only when "
+                              "either weight can go straight into the box"),
 }
 
 # The methods of the paper's comparison, in its order (the bench's default).

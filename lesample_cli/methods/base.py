@@ -33,6 +33,10 @@ class Decision:
     actions: list[Action]
     commit: int | None = None  # execute at most this many actions, then decide again
     rejected: int = 0  # hypotheses drawn and found infeasible before this one
+    # Validate by weight: a pick is a mistake only when its class's weight differs from the
+    # hypothesis's (the plan depends on nothing else); an object missing from the hypothesis
+    # is claimed nothing
+    by_weight: bool = False
 
 
 class Method(Protocol):

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lesample.loop.record import RunRecord
-from lesample.methods import label
+from lesample.methods import PAPER_METHODS, label
 from lesample.report.stats import MIN_PAIRS, Interval, mean_ci, verdict_less, wilson
 from lesample.report.tables import Row, select, stat
 
@@ -144,6 +144,32 @@ def sweep_claims(data: list[Row], noise: str) -> list[Claim]:
                             f"ratio {min(np.divide(bp, le)):.1f}x to "
                             f"{max(np.divide(bp, le)):.1f}x; the paired interval is below 0 at "
                             f"{sum(bool(v) for v in verdicts)} of {len(hs)} H values"))
+    return claims
+
+
+def challenger_claims(data: list[Row], noise: str, challenger: str = "weightwise",
+                      low_entropy: bool = True) -> list[Claim]:
+    """Is ``challenger`` no worse than the best of the paper's methods (the one with the least
+    mean), paired, on wasted actions and total time; and strictly better?"""
+    rivals = [m for m in PAPER_METHODS if select(data, m, noise, low_entropy=low_entropy)]
+    if not select(data, challenger, noise, low_entropy=low_entropy) or not rivals:
+        return []
+    claims = []
+    for metric, unit in (("wasted_actions", ""), ("total_time", " s")):
+        means = {m: stat(select(data, m, noise, low_entropy=low_entropy), metric)[0]
+                 for m in rivals}
+        means = {m: v for m, v in means.items() if v == v}
+        if not means:
+            continue
+        best = min(means, key=means.get)
+        diff = paired(data, challenger, best, noise, metric, low_entropy=low_entropy)
+        worse = None if diff.n < MIN_PAIRS else diff.low <= 0
+        text = f"{label(challenger)} is no worse than the best of the five ({label(best)}) " \
+               f"in {metric.replace('_', ' ')}"
+        claims.append(Claim(text, worse, _less(diff, f"{label(challenger)} - {label(best)}")))
+        claims.append(Claim(f"{label(challenger)} is strictly better than {label(best)} in "
+                            f"{metric.replace('_', ' ')}", verdict_less(diff),
+                            _less(diff, f"{label(challenger)} - {label(best)}")))
     return claims
 
 

@@ -105,6 +105,10 @@ def document(records: list[RunRecord], source: str, figures: list[Path],
         out += [f"## Table I, noise model `{noise}` (H in 0.3-0.5)", "", table1(data, noise), "",
                 "Claims of Section VIII, H in 0.3-0.5:", "",
                 claims_mod.markdown(claims_mod.low_entropy_claims(data, noise)), ""]
+        challenger = claims_mod.challenger_claims(data, noise, low_entropy=False)
+        if challenger:
+            out += ["WEIGHTWISE against the best of the five, every H of this condition:", "",
+                    claims_mod.markdown(challenger), ""]
         sweep = claims_mod.sweep_claims(data, noise)
         if sweep:
             out += [f"### The H sweep, noise `{noise}` (cf. Fig. 9)", "",

@@ -1,0 +1,130 @@
+"""WEIGHTWISE: belief-aware packing that makes mistakes rare and cheap.
+
+A plan depends on each item's weight (heavy or light), not its class, so this method works on
+the weight marginals P(heavy) = sum of B_i(c) over the heavy classes, after calibrating the
+detector's confidences on what the robot has seen in its hand (``core/calibration.py``):
+
+1. **Weight, not class.** It plans for the most probable weight assignment whose goal is
+   reachable (each object given its most probable class within that weight, for the PDDL),
+   and claims only weights: a pick whose class differs from the plan's but whose weight is the
+   planned one is no mistake (``Decision.by_weight``).
+2. **Observe before committing.** An item whose planned weight is not near certain (calibrated
+   P < ``certainty``) is claimed nothing: the decision ends with its pick, and the next plan is
+   made with its class seen. So an uncertain item is never packed on a guess. Whatever it
+   turns out to be it can go straight into the box (a valid scene has a floor slot for every
+   heavy item, and once anything is packed a light one has a top to rest on), except before
+   anything is packed: then
+3. **the first item packed is the most probably heavy clear one**: packed at once when it is
+   certain, else picked and looked at first, so nothing waits on the table for a base that a
+   wrong guess would have needed.
+4. **Learn the detector's calibration.** Every pick adds (the first-seen belief, the class
+   seen) to a Calibration; the fit (temperature, swap share) recalibrates the belief before
+   each decision. ``calibration`` (a file from ``lesample loop --calibration``) starts it from
+   earlier episodes.
+
+Options: ``certainty`` (0.95), ``calibration`` (a file to start from, or none), ``learn`` (true),
+``save`` (a file the fit is written to after every label, or none). It sees only the belief
+and the observations.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from lesample.core.belief import Belief
+from lesample.core.calibration import Calibration, load_calibration, save_calibration
+from lesample.core.scenegraph import HAND, TABLE
+from lesample.domains.grocery import Action, most_probable_feasible, slot_name
+from lesample.errors import NoPlanError, UnsolvableError
+from lesample.loop.world import Observation
+from lesample.methods.base import Decision, MethodContext
+
+DEFAULTS: dict[str, Any] = {"certainty": 0.95, "calibration": None, "learn": True, "save": None}
+
+
+class WeightWise:
+    name = "weightwise"
+
+    def __init__(self, ctx: MethodContext):
+        self.ctx = ctx
+        self.options = {**DEFAULTS, **ctx.options}
+        path = self.options["calibration"]
+        self.calibration = load_calibration(path) if path else Calibration()
+        self._first_seen: dict[str, tuple[float, ...]] = {}
+
+    def decide(self, belief: Belief) -> Decision:
+        for obj in belief.objects:
+            if not obj.observed:
+                self._first_seen.setdefault(obj.id, obj.probs)
+        p_heavy = self._heavy_marginals(belief)
+        weights = self._weights(belief, p_heavy)
+        certain = {o for o, w in weights.items()
+                   if max(p_heavy[o], 1 - p_heavy[o]) >= float(self.options["certainty"])}
+        hypothesis = self._classes(belief, weights)
+        graph = belief.graph
+        if graph.held is None and not any(graph.is_packed(o) for o in graph.objects):
+            return self._first(belief, p_heavy, certain, hypothesis)
+        try:
+            actions = self.ctx.planner.solve(belief.graph, hypothesis)
+        except UnsolvableError:
+            raise NoPlanError("the most probable reachable weight assignment is unsolvable")
+        commit = next((k + 1 for k, a in enumerate(actions)
+                       if a.is_pick and a.obj not in certain), None)
+        claimed = {o: c for o, c in hypothesis.items() if o in certain}
+        return Decision(claimed, actions, commit, by_weight=True)
+
+    def _first(self, belief: Belief, p_heavy: dict[str, float], certain: set[str],
+               hypothesis: dict[str, str]) -> Decision:
+        """Nothing packed yet: take the clear item most probably heavy. If it is certain, pack
+        it at once; if not, pick it and decide again with its class seen."""
+        graph = belief.graph
+        clear = [o for o in graph.objects if graph.is_clear(o) and graph.support[o] != HAND]
+        obj = max(clear, key=lambda o: (p_heavy[o], o))
+        below = graph.support[obj]
+        pick = Action("pick", (obj,)) if below == TABLE else Action("unstack", (obj, below))
+        if obj in certain and p_heavy[obj] >= 0.5 and graph.free_slots():
+            place = Action("pack-heavy", (obj, slot_name(graph.free_slots()[0])))
+            return Decision({obj: hypothesis[obj]}, [pick, place], None, by_weight=True)
+        return Decision({}, [pick], 1, by_weight=True)
+
+    def update(self, belief: Belief, action: Action, observation: Observation) -> None:
+        """A pick's observed class is a label for the calibration."""
+        if not (self.options["learn"] and action.is_pick and observation.picked_class):
+            return
+        probs = self._first_seen.pop(action.obj, None)
+        if probs is not None and observation.picked_class in belief.classes:
+            self.calibration.observe(probs, belief.classes.index(observation.picked_class))
+            if self.options["save"]:
+                save_calibration(self.options["save"], self.calibration)
+
+    def _heavy_mask(self, belief: Belief) -> np.ndarray:
+        return np.array([c in self.ctx.catalogue.heavy_classes for c in belief.classes])
+
+    def _heavy_marginals(self, belief: Belief) -> dict[str, float]:
+        """Calibrated P(heavy) of each object (observed ones are certain)."""
+        matrix = belief.matrix
+        observed = np.array([o.observed for o in belief.objects])
+        calibrated = matrix.copy()
+        if (~observed).any():
+            calibrated[~observed] = self.calibration.apply(matrix[~observed])
+        return dict(zip(belief.ids(), calibrated[:, self._heavy_mask(belief)].sum(axis=1).tolist()))
+
+    def _weights(self, belief: Belief, p_heavy: dict[str, float]) -> dict[str, bool]:
+        """The most probable weight assignment with a reachable goal (exact: feasibility
+        depends on how many objects are heavy)."""
+        two_class = {o: {"heavy": p, "light": 1.0 - p} for o, p in p_heavy.items()}
+        best = most_probable_feasible(belief.graph, two_class, {"heavy"})
+        if best is None:
+            raise NoPlanError("no weight assignment of the belief has a reachable goal")
+        return {o: c == "heavy" for o, c in best.items()}
+
+    def _classes(self, belief: Belief, weights: dict[str, bool]) -> dict[str, str]:
+        """Each object's most probable class within its weight (what the PDDL problem needs)."""
+        heavy, out = self._heavy_mask(belief), {}
+        for obj in belief.objects:
+            mask = heavy if weights[obj.id] else ~heavy
+            probs = np.where(mask, np.asarray(obj.probs) + 1e-12, -1.0)
+            out[obj.id] = belief.classes[int(np.argmax(probs))]
+        return out
