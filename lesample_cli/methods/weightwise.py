@@ -22,8 +22,9 @@ detector's confidences on what the robot has seen in its hand (``core/calibratio
    each decision. ``calibration`` (a file from ``lesample loop --calibration``) starts it from
    earlier episodes.
 
-Options: ``certainty`` (0.95), ``calibration`` (a file to start from, or none), ``learn`` (true),
-``save`` (a file the fit is written to after every label, or none). It sees only the belief
+Options: ``certainty`` (0.95; 0 claims every weight and never looks first), ``calibration`` (a
+file to start from, or none), ``learn`` (true), ``save`` (a file the fit is written to after every
+label, or none), ``first`` (true: rule 3). bench/ablation.py measures each part. It sees only the belief
 and the observations.
 """
 
@@ -41,7 +42,8 @@ from lesample.errors import NoPlanError, UnsolvableError
 from lesample.loop.world import Observation
 from lesample.methods.base import Decision, MethodContext
 
-DEFAULTS: dict[str, Any] = {"certainty": 0.95, "calibration": None, "learn": True, "save": None}
+DEFAULTS: dict[str, Any] = {"certainty": 0.95, "calibration": None, "learn": True, "save": None,
+                            "first": True}
 
 
 class WeightWise:
@@ -64,7 +66,8 @@ class WeightWise:
                    if max(p_heavy[o], 1 - p_heavy[o]) >= float(self.options["certainty"])}
         hypothesis = self._classes(belief, weights)
         graph = belief.graph
-        if graph.held is None and not any(graph.is_packed(o) for o in graph.objects):
+        if self.options["first"] and graph.held is None and \
+                not any(graph.is_packed(o) for o in graph.objects):
             return self._first(belief, p_heavy, certain, hypothesis)
         try:
             actions = self.ctx.planner.solve(belief.graph, hypothesis)
