@@ -52,14 +52,39 @@ EXIT_CODES: dict[int, str] = {
 }
 
 
+def one_line(text: str) -> str:
+    """``text`` as one printable line: control characters (a newline in a file name, a
+    planner's multi-line log) are escaped, never passed through."""
+    return "".join(c if c.isprintable() or c == " " else ascii(c)[1:-1] for c in str(text))
+
+
 class LesampleError(Exception):
     """Base of every error a user can cause; ``str(err)`` is the one line shown to them."""
 
     exit_code = PLANNER_ERROR
+    kind = "error"  # what the one line says after "lesample: "
 
     def __init__(self, message: str, *, source: str | None = None):
         self.source = source
-        super().__init__(f"{source}: {message}" if source else message)
+        super().__init__(one_line(f"{source}: {message}" if source else message))
+
+
+class Outcome(LesampleError):
+    """Not a mistake: the command ran and reports how it ended (exit 12, 13, 14)."""
+
+    kind = "stopped"
+
+
+class ValidationFailed(Outcome):
+    exit_code = VALIDATION_FAILED
+
+
+class ActionFailed(Outcome):
+    exit_code = ACTION_FAILED
+
+
+class GoalNotReached(Outcome):
+    exit_code = GOAL_NOT_REACHED
 
 
 class FileError(LesampleError):

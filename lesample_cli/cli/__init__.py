@@ -14,7 +14,7 @@ from typing import NoReturn
 import click
 
 from lesample import __version__
-from lesample.errors import INTERNAL_ERROR, INTERRUPTED, LesampleError
+from lesample.errors import INTERNAL_ERROR, INTERRUPTED, LesampleError, one_line
 
 SUBCOMMANDS = {
     "capture": "lesample.cli.capture:capture",
@@ -22,6 +22,7 @@ SUBCOMMANDS = {
     "sample": "lesample.cli.sample:sample",
     "plan": "lesample.cli.plan:plan",
     "execute": "lesample.cli.execute:execute",
+    "update": "lesample.cli.update:update",
     "loop": "lesample.cli.loop:loop",
     "bench": "lesample.cli.bench:bench",
     "report": "lesample.cli.report:report",
@@ -34,6 +35,7 @@ HELP = {
     "sample": "Belief to PDDL problem: draw one scene-graph hypothesis.",
     "plan": "Solve a PDDL problem with Fast Downward.",
     "execute": "Run a plan on the (simulated) world, validating after every pick.",
+    "update": "Fold an observation into a belief: seen classes collapse, the structure moves.",
     "loop": "The full LESAMPLE loop (Algorithm 1) on a scene.",
     "bench": "The paper's experiment: every method on every task, to a results file.",
     "report": "Results file to a Markdown report with Table I and the figures.",
@@ -41,8 +43,9 @@ HELP = {
 }
 
 
-def fail(message: str, code: int) -> NoReturn:
-    click.echo(f"lesample: error: {message}", err=True)
+def fail(message: str, code: int, kind: str = "error") -> NoReturn:
+    """The one line a non-zero exit prints, and the exit."""
+    click.echo(f"lesample: {kind}: {one_line(message)}", err=True)
     sys.exit(code)
 
 
@@ -64,7 +67,7 @@ class LazyGroup(click.Group):
         try:
             return super().invoke(ctx)
         except LesampleError as err:
-            fail(str(err), err.exit_code)
+            fail(str(err), err.exit_code, err.kind)
         except KeyboardInterrupt:
             fail("interrupted", INTERRUPTED)
         except BrokenPipeError:

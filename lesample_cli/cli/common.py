@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 from contextlib import contextmanager
@@ -12,20 +13,93 @@ import click
 
 from lesample.core.entropy import NOISE_MODELS
 from lesample.errors import FormatError
-from lesample.fileio import STDIO, read_text
+from lesample.fileio import STDIO, check_output, read_text
 from lesample.loop.perception import DETECTORS
 from lesample.loop.world import SIMULATORS, simulator_options
 from lesample.methods import METHODS
 from lesample.registry import choices_help
 
-EXIT_CODES_EPILOG = ("Exit codes: 0 ok; 10 unsolvable; 11 no plan; 12 validation failed; "
-                     "13 action failed; 14 goal not reached; 20 time limit; 21 memory limit; "
-                     "30 file error; 31 format error; 32 PDDL error; 40 planner not found; "
-                     "41 planner error; 42 missing optional package; 130 interrupted.")
+EXIT_WORDS = {0: "ok", 2: "bad command line", 10: "unsolvable", 11: "no plan",
+              12: "validation failed", 13: "action failed", 14: "goal not reached",
+              20: "time limit", 21: "memory limit", 30: "file error", 31: "format error",
+              32: "PDDL error", 40: "planner not found", 41: "planner error",
+              42: "missing optional package", 130: "interrupted"}
+
+
+def exit_codes(*codes: int) -> str:
+    """A command's epilog: only the exit codes it can return (every command can return 0, 2,
+    30 and 130, and 1 for a bug)."""
+    wanted = sorted({0, 2, 30, 130, *codes})
+    return "\b\nExit codes: " + "; ".join(f"{c} {EXIT_WORDS[c]}" for c in wanted) + \
+        " (1: a bug, please report it)."
+
+
+PLANNER_CODES = (10, 11, 20, 21, 32, 40, 41)
+EXIT_CODES_EPILOG = exit_codes(*EXIT_WORDS)
+
+
+class Finite(click.FloatRange):
+    """A float in a range that is a number: nan and inf are refused, not compared."""
+
+    name = "finite float"
+
+    def convert(self, value, param, ctx):
+        number = click.FLOAT.convert(value, param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        return super().convert(number, param, ctx)
+
+
+SEED = click.IntRange(0, 2 ** 32 - 1)
+
+
+class OutputPath(click.ParamType):
+    """An output file, judged before any work starts (lesample.fileio.check_output): a bad
+    one is a file error (exit 30) naming it, never a traceback after the work is done."""
+
+    name = "path"
+
+    def convert(self, value, param, ctx):
+        if value is not None:
+            check_output(value)
+        return value
+
+
+OUTPUT = OutputPath()
+
+
+class ListOf(click.ParamType):
+    """A repeatable option whose values may also be comma lists: ``--scenes s1 --scenes s2``
+    and ``--scenes s1,s2`` are the same; ``all`` is every choice."""
+
+    def __init__(self, item: click.ParamType):
+        self.item = item
+        self.name = f"list of {item.name}"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, tuple):
+            return value
+        items = [v.strip() for v in str(value).split(",") if v.strip()]
+        if isinstance(self.item, click.Choice) and items == ["all"]:
+            return tuple(self.item.choices)
+        if not items:
+            self.fail("expected one or more comma-separated values", param, ctx)
+        return tuple(self.item.convert(v, param, ctx) for v in items)
+
+
+def list_option(*names: str, item: click.ParamType, help: str, default=None):
+    """``ListOf(item)``, repeatable; the value is one flat tuple (empty when not given)."""
+
+    def flatten(ctx, param, values):
+        flat = tuple(v for group in values or () for v in group)
+        return flat or (default if default is not None else ())
+
+    return click.option(*names, type=ListOf(item), multiple=True, callback=flatten,
+                        help=help + " Repeat the option or give a comma list.")
 
 
 def entropy_option(required: bool = True):
-    return click.option("--entropy", "-H", type=click.FloatRange(0.0, 1.0), required=required,
+    return click.option("--entropy", "-H", type=Finite(0.0, 1.0), required=required,
                         help="Target perceptual entropy H of Eq. 1, in [0, 1].")
 
 
@@ -34,7 +108,7 @@ noise_option = click.option("--noise", type=click.Choice(NOISE_MODELS), default=
                             help="How entropy is added: smooth keeps the ranking, confuse moves "
                                  "mass to random wrong classes, calibrated draws the true class "
                                  "from the belief.")
-seed_option = click.option("--seed", type=int, default=0, show_default=True,
+seed_option = click.option("--seed", type=SEED, default=0, show_default=True,
                            help="Seed of every random choice.")
 
 
@@ -65,9 +139,9 @@ fd_option = click.option("--fd", type=click.Choice(["inprocess", "driver"]), def
 
 def view_options(command):
     """--gui, --record and --snapshot: how a physical simulator shows an episode."""
-    command = click.option("--snapshot", default=None,
+    command = click.option("--snapshot", type=OUTPUT, default=None,
                            help="A PNG of the final box (a physical simulator).")(command)
-    command = click.option("--record", default=None,
+    command = click.option("--record", type=OUTPUT, default=None,
                            help="Record a video, .mp4 or .gif (a physical simulator).")(command)
     return click.option("--gui", is_flag=True,
                         help="Open the simulator's window (needs a display).")(command)
@@ -94,8 +168,10 @@ def world_options(sim: str, **given) -> dict:
         raise click.UsageError(str(err)) from None
 
 
-def output_option(default: str = STDIO, help: str = "Output file ('-' for stdout)."):
-    return click.option("-o", "--output", default=default, show_default=True, help=help)
+def output_option(default: str = STDIO, help: str = "Output file ('-' for stdout).",
+                  required: bool = False):
+    return click.option("-o", "--output", type=OUTPUT, default=None if required else default,
+                        required=required, show_default=not required, help=help)
 
 
 @contextmanager

@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import click
 
-from lesample import errors
 from lesample.core.catalogue import default_catalogue
-from lesample.cli.common import (EXIT_CODES_EPILOG, output_option, sim_option, view_options,
-                                 world_options)
-from lesample.errors import FormatError
-from lesample.loop.execution import execute_plan
-from lesample.fileio import display_name, dump_json, read_text, write_text
+from lesample.cli.common import (OUTPUT, SEED, exit_codes, output_option, sim_option,
+                                 view_options, world_options)
+from lesample.errors import ActionFailed, FormatError, ValidationFailed
+from lesample.loop.execution import ExecutionReport, execute_plan
+from lesample.fileio import display_name, dump_json, read_text, write_files
 from lesample.domains.grocery import Action, read_hypothesis
 from lesample.core.scene import dump_scene, load_scene
 from lesample.loop.world import simulator
@@ -27,7 +26,22 @@ def _actions(plan_path: str, text: str) -> list[Action]:
     return actions
 
 
-@click.command(epilog=EXIT_CODES_EPILOG)
+def _outcome(report: ExecutionReport, plan: str) -> None:
+    """How execution stopped, as the one line a non-zero exit prints."""
+    if report.stopped is None:
+        return
+    step, last = len(report.observations), report.observations[-1]
+    rest = f"; {len(report.remaining)} actions not run"
+    if report.stopped == "validation":
+        expected = (report.hypothesis or {}).get(Action.parse(last.action).obj)
+        raise ValidationFailed(f"step {step} {last.action}: Validate false: saw "
+                               f"{last.picked_class}, the hypothesis said {expected}{rest}",
+                               source=plan)
+    raise ActionFailed(f"step {step} {last.action} failed in the world: {last.failure}{rest}",
+                       source=plan)
+
+
+@click.command(epilog=exit_codes(12, 13, 31, 42))
 @click.argument("plan_path", metavar="PLAN")
 @click.option("--state", "state_path", required=True,
               help="The true world: a scene YAML (or s1 ... s5), or a --state-out file.")
@@ -35,9 +49,10 @@ def _actions(plan_path: str, text: str) -> list[Action]:
 @click.option("--problem", "problem_path", default=None,
               help="Read the sampled hypothesis from this problem instead of the plan.")
 @output_option(help="Observation JSON ('-' for stdout).")
-@click.option("--state-out", default=None, help="Write the world after execution (scene YAML).")
+@click.option("--state-out", type=OUTPUT, default=None,
+              help="Write the world after execution (scene YAML).")
 @view_options
-@click.option("--seed", type=int, default=0, show_default=True,
+@click.option("--seed", type=SEED, default=0, show_default=True,
               help="Seed of the simulator's samplers (pybullet).")
 def execute(plan_path: str, state_path: str, sim: str, problem_path: str | None, output: str,
             state_out: str | None, gui: bool, record: str | None, snapshot: str | None,
@@ -48,6 +63,7 @@ def execute(plan_path: str, state_path: str, sim: str, problem_path: str | None,
     the first action whose observation contradicts the sampled hypothesis (Validate is False,
     exit 12) or that cannot be carried out in the true world (exit 13).
 
+    \b
     Example:  lesample execute plan.txt --state s1 -o observation.json --state-out next.yaml
     """
     text = read_text(plan_path)
@@ -61,8 +77,8 @@ def execute(plan_path: str, state_path: str, sim: str, problem_path: str | None,
         final = world.scene()
     finally:
         world.close()
-    write_text(output, dump_json(report.to_dict()))
+    outputs = {output: dump_json(report.to_dict())}
     if state_out:
-        write_text(state_out, dump_scene(final))
-    codes = {"validation": errors.VALIDATION_FAILED, "action-failed": errors.ACTION_FAILED}
-    click.get_current_context().exit(codes.get(report.stopped, errors.SUCCESS))
+        outputs[state_out] = dump_scene(final)
+    write_files(outputs)  # both or neither
+    _outcome(report, display_name(plan_path))
