@@ -30,7 +30,9 @@ FD_UNSOLVABLE = {10, 11}
 FD_INCOMPLETE = {12, 13}
 FD_OUT_OF_MEMORY = {20, 22, 24}
 FD_OUT_OF_TIME = {21, 23}
-FD_INPUT_ERROR = {30, 31, 33, 36}
+FD_SEARCH_INPUT_ERROR = 33  # a bad search string: the search component's usage error
+FD_INPUT_ERROR = {30, 31, 36}
+MESSAGE_CHARS = 300  # a planner's message is quoted, never its whole log
 
 
 @dataclass(frozen=True)
@@ -86,9 +88,33 @@ def _planner_message(output: str) -> str:
     lines = [ln.strip() for ln in output.splitlines()]
     keep = [ln for ln in lines if ln and not ln.startswith(("INFO", "Parsing...",
             "translate exit code", "Driver aborting", "search exit code", "[t="))]
-    text = " ".join(keep)
+    errors = [ln for ln in keep if ln.lower().startswith(("error", "b'error", 'b"error'))]
+    text = " ".join(errors or keep)
     text = re.sub(r"^b[\"'](.*)[\"']$", r"\1", text).replace("\\n", " ")
-    return text.strip() or "the planner rejected the input"
+    return _bounded(text) or "the planner rejected the input"
+
+
+def _bounded(text: str) -> str:
+    text = " ".join(text.split())
+    return text if len(text) <= MESSAGE_CHARS else text[:MESSAGE_CHARS - 3] + "..."
+
+
+def _search_message(output: str) -> str:
+    """Fast Downward's own words on a bad search string: its usage error, and where in the
+    string its parser was (the last step of the traceback it prints)."""
+    lines = [ln.strip() for ln in output.splitlines() if ln.strip()]
+    tail = lines[lines.index("Traceback:") + 1:] if "Traceback:" in lines else lines[-3:]
+    tail = [ln for ln in tail if ln != "Usage error occurred."]
+    steps = [ln[2:].strip() for ln in tail if ln.startswith("->")]
+    message = tail[-1] if tail else "usage error"
+    return _bounded(message + (f" (at: {steps[-1]})" if steps else ""))
+
+
+def _last_words(output: str) -> str:
+    """The last line a crashed planner printed (a traceback's exception line), bounded."""
+    lines = [ln.strip() for ln in output.splitlines() if ln.strip()
+             and not ln.startswith(("INFO", "Driver aborting"))]
+    return _bounded(lines[-1]) if lines else "no output"
 
 
 def plan(domain: str | os.PathLike, problem: str | os.PathLike, *, search: str | None = None,
@@ -134,9 +160,11 @@ def _raise_for(code, output: str, problem: Path, time_limit, memory_limit_mb) ->
     if code in FD_OUT_OF_MEMORY or code == -9 or "MemoryError" in output:
         raise PlannerOutOfMemory(f"planner memory limit reached ({memory_limit_mb} MB)",
                                  source=source)
+    if code == FD_SEARCH_INPUT_ERROR:
+        raise PlannerError(f"Fast Downward rejected the search: {_search_message(output)}")
     if code in FD_INPUT_ERROR:
         raise PDDLError(_planner_message(output), source=source)
-    raise PlannerError(f"Fast Downward exited with code {code}: {_planner_message(output)}",
+    raise PlannerError(f"the planner exited with code {code}: {_last_words(output)}",
                        source=source)
 
 

@@ -7,47 +7,55 @@ import time
 
 import click
 
-from lesample.cli.common import (EXIT_CODES_EPILOG, fd_option, perception_option, sim_option,
-                                 world_perception)
+from lesample.cli.common import (OUTPUT, Finite, exit_codes, fd_option, list_option,
+                                 perception_option, sim_option, world_perception)
 from lesample.core.entropy import NOISE_MODELS
+from lesample.errors import LesampleError
 from lesample.methods import METHODS
 
 
-def _split(value: str | None, known: list[str] | None = None, name: str = "") -> tuple[str, ...]:
-    items = tuple(v.strip() for v in (value or "").split(",") if v.strip())
-    if known is not None:
-        if items == ("all",):
-            return tuple(known)
-        for item in items:
-            if item not in known:
-                raise click.BadParameter(f"{item!r} (known: {', '.join(known)})", param_hint=name)
-    return items
+class SceneName(click.ParamType):
+    """A scene the bench can run: a shipped name or a scene file, loaded (and so checked)
+    before the first episode starts."""
+
+    name = "scene"
+
+    def convert(self, value, param, ctx):
+        from lesample.core.scene import load_scene
+
+        try:
+            load_scene(value)
+        except LesampleError as err:
+            self.fail(str(err), param, ctx)
+        return value
 
 
-@click.command(epilog=EXIT_CODES_EPILOG)
-@click.option("--methods", default=None, help="Comma-separated methods (default: the paper's five).")
-@click.option("--scenes", default=None, help="Comma-separated scenes (default: s1 ... s5).")
+@click.command(epilog=exit_codes(31, 41, 42))
+@list_option("--methods", item=click.Choice(list(METHODS)),
+             help="Methods to run, or 'all' (default: the paper's five).")
+@list_option("--scenes", item=SceneName(), help="Scenes: shipped names or files (default: s1 ... s5).")
 @click.option("--preset", type=click.Choice(["table1", "sweep"]), default="sweep",
               show_default=True,
               help="Entropies: table1 = 0.3,0.4,0.5 (Table I); sweep = 0.1 ... 0.9 (Fig. 9; "
                    "it contains table1's).")
-@click.option("--entropies", default=None, help="Comma-separated H values (overrides --preset).")
-@click.option("--noise", default="confuse", show_default=True,
-              help=f"Comma-separated noise models ({', '.join(NOISE_MODELS)}) or 'all'.")
-@click.option("--runs", type=click.IntRange(min=1), default=5, show_default=True,
+@list_option("--entropies", item=Finite(0.0, 1.0), help="H values in [0, 1] (overrides --preset).")
+@list_option("--noise", item=click.Choice(list(NOISE_MODELS)), default=("confuse",),
+             help=f"Noise models ({', '.join(NOISE_MODELS)}) or 'all' [default: confuse].")
+@click.option("--runs", type=click.IntRange(min=1, max=10_000), default=5, show_default=True,
               help="Runs per method, scene, entropy and noise model.")
-@click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=900.0,
+@click.option("--timeout", type=Finite(min=0, min_open=True), default=900.0,
               show_default=True, help="Episode time limit in seconds (the paper's 15 minutes).")
 @sim_option("symbolic")
 @perception_option("synthetic")
 @fd_option
-@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
+@click.option("--workers", type=click.IntRange(min=1, max=256), default=1, show_default=True,
               help="Local worker processes.")
 @click.option("--ray", "ray_address", default=None,
               help="Run on a Ray cluster at this address ('local' starts one here).")
 @click.option("--option", "options", multiple=True, metavar="METHOD.KEY=VALUE",
               help="A method budget, e.g. pomcp-er.iterations=100 (JSON value).")
-@click.option("-o", "--output", required=True, help="Results file (JSON lines), appended to.")
+@click.option("-o", "--output", type=OUTPUT, required=True,
+              help="Results file (JSON lines), appended to; a file that is not one is refused.")
 def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, perception, fd,
           workers, ray_address, options, output) -> None:
     """Run every method on every task of the protocol, each episode once.
@@ -56,7 +64,10 @@ def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, percept
     its seed, configuration and versions). Rerunning the same command skips the episodes
     OUTPUT already holds, so an interrupted bench loses nothing.
 
-    Example:  lesample bench --noise all --workers 2 -o results/symbolic.jsonl
+    \b
+    Examples:
+      lesample bench --noise all --workers 2 -o results/symbolic.jsonl
+      lesample bench --methods lesample,ffreplan --scenes s1 --entropies 0.3 -o r.jsonl
     """
     from lesample.experiment.protocol import PRESETS, ExperimentProtocol, pending
     from lesample.experiment.results import ResultsFile
@@ -65,13 +76,12 @@ def bench(methods, scenes, preset, entropies, noise, runs, timeout, sim, percept
     perception = world_perception(sim, perception)
     protocol = ExperimentProtocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
                         planner=PlannerOptions(inprocess=fd == "inprocess"),
-                        noises=_split(noise, list(NOISE_MODELS), "--noise"),
-                        entropies=tuple(float(h) for h in _split(entropies)) or PRESETS[preset],
+                        noises=noise, entropies=entropies or PRESETS[preset],
                         method_options=_method_options(options))
     if methods:
-        protocol.methods = _split(methods, list(METHODS), "--methods")
+        protocol.methods = methods
     if scenes:
-        protocol.scenes = _split(scenes)
+        protocol.scenes = scenes
     results = ResultsFile(output)
     todo = pending(protocol, results.done())
     total = len(protocol.episodes())
@@ -106,10 +116,14 @@ def _run(protocol, todo, results, workers: int, ray_address: str | None) -> None
         stream = backends.run_processes(protocol, todo, workers)
     else:
         stream = backends.run_serial(protocol, todo)
-    with _progress(len(todo)) as advance:
+    with _progress(todo, workers) as advance:
         for record in stream:
             results.append(record)
             advance(record)
+
+
+def _name(spec) -> str:
+    return f"{spec.method} {spec.scene} H={spec.entropy:g} {spec.noise} run {spec.run}"
 
 
 def _describe(record: dict) -> str:
@@ -123,11 +137,27 @@ def _describe(record: dict) -> str:
 
 
 class _progress:
-    """A rich progress bar with ETA on a terminal; one plain line per episode otherwise."""
+    """A rich progress bar with ETA on a terminal, naming the episode that runs now (the
+    oldest one not finished: in order, the next one the workers took); one plain line per
+    finished episode otherwise; a summary line at the end either way."""
 
-    def __init__(self, total: int):
-        self.total, self.count, self.start = total, 0, time.perf_counter()
+    def __init__(self, todo: list, workers: int = 1):
+        self.todo, self.workers = list(todo), workers
+        self.total, self.start = len(self.todo), time.perf_counter()
+        self.finished: set[str] = set()
+        self.counts = {"succeeded": 0, "failed": 0, "errors": 0}
         self.bar = None
+
+    @property
+    def count(self) -> int:
+        return len(self.finished)
+
+    def running(self) -> str:
+        left = [s for s in self.todo if s.key not in self.finished]
+        if not left:
+            return "done"
+        more = min(len(left), self.workers) - 1
+        return f"running {_name(left[0])}" + (f" (+{more} more)" if more > 0 else "")
 
     def __enter__(self):
         if sys.stderr.isatty():
@@ -139,21 +169,30 @@ class _progress:
                                 TextColumn("{task.description}"),
                                 console=Console(stderr=True))
             self.bar.__enter__()
-            self.task = self.bar.add_task("", total=self.total)
+            self.task = self.bar.add_task(self.running(), total=self.total)
         return self.advance
 
     def advance(self, record: dict) -> None:
-        self.count += 1
+        self.finished.add(record.get("key"))
+        result = record.get("result")
+        self.counts["errors" if result is None else
+                    "succeeded" if result.get("success") else "failed"] += 1
         if self.bar is not None:
-            self.bar.update(self.task, advance=1, description=f"{record['method']} "
-                            f"{record['scene']} H={record['entropy']:g} {record['noise']}")
+            self.bar.update(self.task, advance=1, description=self.running())
             return
         elapsed = time.perf_counter() - self.start
         eta = elapsed / self.count * (self.total - self.count)
         click.echo(f"[{self.count}/{self.total} {elapsed:.0f}s eta {eta:.0f}s] "
                    f"{_describe(record)}", err=True)
 
+    def summary(self) -> str:
+        c = self.counts
+        return (f"bench: {self.count} of {self.total} episodes done in "
+                f"{time.perf_counter() - self.start:.0f} s: {c['succeeded']} succeeded, "
+                f"{c['failed']} failed, {c['errors']} errors")
+
     def __exit__(self, *exc):
         if self.bar is not None:
             self.bar.__exit__(*exc)
+        click.echo(self.summary(), err=True)
         return False

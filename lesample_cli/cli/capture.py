@@ -4,21 +4,22 @@ from __future__ import annotations
 
 import click
 
-from lesample.cli.common import EXIT_CODES_EPILOG
+from lesample.cli.common import OUTPUT, exit_codes
 
 
-@click.command(epilog=EXIT_CODES_EPILOG)
+@click.command(epilog=exit_codes(31, 42))
 @click.option("--scene", "scene_path", required=True,
               help="Scene YAML, or a shipped scene's name (s1 ... s5).")
 @click.option("--state", "state_path", default=None,
               help="A later state of the scene (a scene file written by --state-out) to "
                    "render instead of the scene's initial arrangement.")
-@click.option("-o", "--output", required=True, help="The PNG to write; the sidecar goes next "
+@click.option("-o", "--output", type=OUTPUT, required=True, help="The PNG to write; the sidecar goes next "
               "to it with the suffix .npz.")
 def capture(scene_path: str, state_path: str | None, output: str) -> None:
     """Render the robot's head camera: RGB to a PNG, and a sidecar (.npz) with metric depth,
     class-agnostic instance masks (the item ids), the intrinsics K and the camera pose.
 
+    \b
     Example:  lesample capture --scene s1 -o s1.png   (writes s1.png and s1.npz)
     """
     from lesample.core.catalogue import default_catalogue

@@ -30,7 +30,7 @@ def exit_codes(*codes: int) -> str:
     """A command's epilog: only the exit codes it can return (every command can return 0, 2,
     30 and 130, and 1 for a bug)."""
     wanted = sorted({0, 2, 30, 130, *codes})
-    return "\b\nExit codes: " + "; ".join(f"{c} {EXIT_WORDS[c]}" for c in wanted) + \
+    return "Exit codes: " + "; ".join(f"{c} {EXIT_WORDS[c]}" for c in wanted) + \
         " (1: a bug, please report it)."
 
 

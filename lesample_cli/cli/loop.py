@@ -5,15 +5,16 @@ from __future__ import annotations
 import click
 from rich.console import Console
 
-from lesample import errors
-from lesample.cli.common import (EXIT_CODES_EPILOG, entropy_option, fd_option, method_option,
-                                 noise_option, perception_option, seed_option, sim_option,
-                                 view_options, world_options, world_perception)
-from lesample.fileio import dump_json, write_text
+from lesample.cli.common import (OUTPUT, PLANNER_CODES, Finite, entropy_option, exit_codes,
+                                 fd_option, method_option, noise_option, perception_option,
+                                 seed_option, sim_option, view_options, world_options,
+                                 world_perception)
+from lesample.errors import GoalNotReached
+from lesample.fileio import STDIO, dump_json, write_text
 from lesample.loop.planning import PlannerOptions
 
 
-@click.command(epilog=EXIT_CODES_EPILOG)
+@click.command(epilog=exit_codes(14, 31, 42, *PLANNER_CODES))
 @click.option("--scene", required=True, help="Scene YAML, or a shipped scene (s1 ... s5).")
 @entropy_option()
 @method_option()
@@ -21,10 +22,12 @@ from lesample.loop.planning import PlannerOptions
 @seed_option
 @sim_option("pybullet")
 @perception_option(None)
-@click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=900.0,
+@click.option("--timeout", type=Finite(min=0, min_open=True), default=900.0,
               show_default=True,
               help="Seconds of episode time (planning + motion planning + robot time).")
-@click.option("--json-out", default=None, help="Write the run record (JSON) here.")
+@click.option("--json-out", type=OUTPUT, default=None,
+              help="Write the run record (JSON) here; '-' for stdout (the summary then goes "
+                   "to stderr).")
 @click.option("--search", default=None, help="Fast Downward search string.")
 @click.option("--alias", default=None, help="Fast Downward alias instead of --search.")
 @click.option("--planner", "driver", default=None, help="A fast-downward.py to use.")
@@ -41,7 +44,10 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
     until every object is packed or the timeout; then the world judges the arrangement.
     Exit 0 when the goal holds in the true world, 14 when it does not.
 
-    Example:  lesample loop --scene s1 --entropy 0.4 --seed 1 --json-out run.json
+    \b
+    Examples:
+      lesample loop --scene s1 --entropy 0.4 --seed 1 --json-out run.json
+      lesample loop --scene s1 --entropy 0.4 --sim symbolic -q --json-out - | python -m json.tool
     """
     from lesample.cli.view import LoopView, summary_table
     from lesample.loop.runner import EpisodeConfig, run_episode
@@ -62,6 +68,9 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
             record_ = run_episode(config, on_event=view)
     if json_out:
         write_text(json_out, dump_json(record_))
-    Console().print(summary_table(record_))
-    if not record_["result"]["success"]:
-        click.get_current_context().exit(errors.GOAL_NOT_REACHED)
+    # data on stdout, people on stderr: the summary goes to stdout only when it is alone there
+    Console(stderr=json_out == STDIO).print(summary_table(record_))
+    result = record_["result"]
+    if not result["success"]:
+        raise GoalNotReached(f"{result['items_packed']} of {result['items_total']} items "
+                             f"packed; {result['stop_reason']}", source=scene)

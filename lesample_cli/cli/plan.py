@@ -9,7 +9,7 @@ import click
 
 from lesample.domains import grocery
 from lesample import fd_wrapper
-from lesample.cli.common import EXIT_CODES_EPILOG, as_path, output_option
+from lesample.cli.common import PLANNER_CODES, Finite, as_path, exit_codes, output_option
 from lesample.errors import PDDLError
 from lesample.fileio import display_name, read_text, write_text
 from lesample.domains.grocery import HYPOTHESIS_TAG
@@ -29,7 +29,7 @@ def _check_domain(problem_text: str, problem: str, domain: str | None) -> str:
     return str(grocery.DOMAIN_PDDL)
 
 
-@click.command(epilog=EXIT_CODES_EPILOG)
+@click.command(epilog=exit_codes(*PLANNER_CODES))
 @click.argument("problem", metavar="PROBLEM")
 @click.option("--domain", "-d", default=None,
               help="PDDL domain file [default: the shipped grocery domain].")
@@ -37,7 +37,7 @@ def _check_domain(problem_text: str, problem: str, domain: str | None) -> str:
 @click.option("--alias", default=None, help="A Fast Downward alias, e.g. lama-first.")
 @click.option("--search", default=None,
               help=f"A Fast Downward search string [default: {fd_wrapper.DEFAULT_SEARCH}].")
-@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+@click.option("--time-limit", type=Finite(min=0, min_open=True), default=None,
               help="Seconds; the planner's whole process tree is killed at the limit.")
 @click.option("--memory-limit", type=click.IntRange(min=16), default=None, help="Megabytes.")
 @click.option("--planner", "driver", default=None, envvar=fd_wrapper.planner.ENV_DRIVER,
@@ -50,8 +50,10 @@ def plan(problem: str, domain: str | None, output: str, alias: str | None, searc
     Works on any STRIPS/ADL domain Fast Downward accepts. A hypothesis line in the problem
     (from 'lesample sample') is copied into the plan as a comment, for 'lesample execute'.
 
-    Examples:  lesample plan problem.pddl -o plan.txt
-               lesample plan p01.pddl --domain blocks.pddl --alias lama-first
+    \b
+    Examples:
+      lesample plan problem.pddl -o plan.txt
+      lesample plan p01.pddl --domain blocks.pddl --alias lama-first
     """
     if alias and search:
         raise click.UsageError("give --alias or --search, not both")

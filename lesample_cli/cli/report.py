@@ -6,10 +6,10 @@ from pathlib import Path
 
 import click
 
-from lesample.cli.common import EXIT_CODES_EPILOG
+from lesample.cli.common import exit_codes
 
 
-@click.command(epilog=EXIT_CODES_EPILOG)
+@click.command(epilog=exit_codes(31))
 @click.argument("results")
 @click.option("-o", "--output", default="report", show_default=True,
               help="Directory for report.md and the PNG figures.")
@@ -20,22 +20,28 @@ def report(results: str, output: str, command: str | None, no_figures: bool) -> 
     """Table I (mean ± sd beside the paper's numbers), the H sweep, the paper's claims checked
     per noise model, and PNG figures in the style of Figs. 5-7 and 9.
 
+    \b
     Example:  lesample report results/symbolic.jsonl -o results/report
     """
     from lesample.errors import FormatError
     from lesample.experiment.results import ResultsFile
-    from lesample.fileio import write_text
+    from lesample.fileio import check_output, write_files
     from lesample.report.document import document
     from lesample.report.tables import rows
 
-    records = ResultsFile(results).load()
+    out = Path(output)
+    check_output(out / "report.md")
+    results_file = ResultsFile(results)
+    records = results_file.load(strict=True)
+    if results_file.torn:
+        click.echo(f"report: {results}: line {results_file.torn_line} is incomplete (a bench "
+                   "still writing, or one cut short); left out", err=True)
     if not rows(records):
         raise FormatError("no finished episodes", source=results)
-    out = Path(output)
-    figures = []
+    pngs = {}
     if not no_figures:
-        from lesample.report.figures import write_figures
-        figures = write_figures(rows(records), out)
-    out.mkdir(parents=True, exist_ok=True)
-    write_text(out / "report.md", document(records, results, figures, command))
-    click.echo(f"report: {out / 'report.md'} and {len(figures)} figures", err=True)
+        from lesample.report.figures import figures
+        pngs = figures(rows(records), out)
+    text = document(records, results, list(pngs), command)
+    write_files({out / "report.md": text, **pngs})  # all of them or none
+    click.echo(f"report: {out / 'report.md'} and {len(pngs)} figures", err=True)

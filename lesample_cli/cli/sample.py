@@ -7,7 +7,7 @@ import numpy as np
 
 from lesample.core.belief import load_belief
 from lesample.core.catalogue import default_catalogue
-from lesample.cli.common import EXIT_CODES_EPILOG, output_option, seed_option
+from lesample.cli.common import exit_codes, output_option, seed_option
 from lesample.errors import NoPlanError
 from lesample.fileio import display_name, write_text
 from lesample.domains.grocery import hypothesis_feasible, problem_pddl
@@ -16,7 +16,7 @@ from lesample.core.sampling import ranked, sample as draw
 MAX_DRAWS = 1000
 
 
-@click.command(epilog=EXIT_CODES_EPILOG)
+@click.command(epilog=exit_codes(11, 31))
 @click.argument("belief_path", metavar="BELIEF")
 @output_option()
 @seed_option
@@ -31,6 +31,7 @@ def sample(belief_path: str, output: str, seed: int, mode: str) -> None:
     (';; lesample-hypothesis {...}') so that Validate can check it after execution.
     Hypotheses whose goal is unreachable (more heavy items than box slots) are redrawn.
 
+    \b
     Example:  lesample sample belief.json --seed 3 -o problem.pddl
     """
     catalogue = default_catalogue()

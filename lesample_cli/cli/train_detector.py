@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import click
 
-from lesample.cli.common import EXIT_CODES_EPILOG
+from lesample.cli.common import OUTPUT, SEED, exit_codes
 
 
-@click.command("train-detector", epilog=EXIT_CODES_EPILOG)
-@click.option("--seed", type=int, default=0, show_default=True,
+@click.command("train-detector", epilog=exit_codes(42))
+@click.option("--seed", type=SEED, default=0, show_default=True,
               help="Seed of the renders, the initialisation and the batches.")
-@click.option("-o", "--output", default="weights.pt", show_default=True,
+@click.option("-o", "--output", type=OUTPUT, default="weights.pt", show_default=True,
               help="Where to write the weights (the shipped ones: "
                    "lesample_cli/detector/weights.pt, installed as lesample/detector/weights.pt).")
 @click.option("--scenes", type=click.IntRange(10), default=None,
@@ -26,6 +26,7 @@ def train_detector(seed: int, output: str, scenes: int | None, epochs: int | Non
     With the defaults this reproduces the shipped weights from --seed 0 (about 5 to 10
     minutes on two CPU cores).
 
+    \b
     Example:  lesample train-detector --seed 0 -o weights.pt
     """
     from dataclasses import replace

@@ -16,7 +16,7 @@ from typing import Any, Callable
 
 from lesample.core.belief import Belief
 from lesample.core.catalogue import Catalogue
-from lesample.errors import LesampleError
+from lesample.errors import NoPlanError, UnsolvableError
 from lesample.loop.execution import validate
 from lesample.domains.grocery import goal_reached
 from lesample.methods import Method
@@ -143,7 +143,7 @@ class Episode:
             tick = time.perf_counter()
             try:
                 decision = self.method.decide(belief)
-            except LesampleError as err:
+            except (UnsolvableError, NoPlanError) as err:  # a planner fault propagates (40, 41, 20)
                 r.planning_time += time.perf_counter() - tick
                 r.stop_reason = f"no plan: {err}"
                 break

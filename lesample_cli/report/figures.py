@@ -6,6 +6,7 @@ one standard deviation as error bars. Fig. 9: planning and execution time (and h
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 from lesample.methods import label
@@ -21,7 +22,16 @@ def _pyplot():
     return plt
 
 
-def _bars(data: list[Row], metrics: list[tuple[str, str]], title: str, path: Path) -> Path:
+def _png(fig) -> bytes:
+    """The figure as PNG bytes: the report writes its files together, atomically."""
+    plt = _pyplot()
+    blob = io.BytesIO()
+    fig.savefig(blob, dpi=110, format="png")
+    plt.close(fig)
+    return blob.getvalue()
+
+
+def _bars(data: list[Row], metrics: list[tuple[str, str]], title: str) -> bytes:
     """One row of bar panels per metric (each on its own scale), one column per noise model."""
     plt = _pyplot()
     panels, methods = noises(data), ordered_methods(data)
@@ -38,12 +48,10 @@ def _bars(data: list[Row], metrics: list[tuple[str, str]], title: str, path: Pat
             ax.set_ylabel(ylabel)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _png(fig)
 
 
-def _sweep(data: list[Row], path: Path) -> Path:
+def _sweep(data: list[Row]) -> bytes:
     plt = _pyplot()
     panels = noises(data)
     fig, axes = plt.subplots(3, len(panels), figsize=(4.2 * len(panels), 9.2), squeeze=False)
@@ -64,22 +72,20 @@ def _sweep(data: list[Row], path: Path) -> Path:
     fig.suptitle("Planning time, execution time and mistakes against H (cf. Fig. 9)",
                  fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _png(fig)
 
 
-def write_figures(data: list[Row], out: Path) -> list[Path]:
-    out.mkdir(parents=True, exist_ok=True)
-    paths = [
-        _bars(data, [("planning_time", "planning time (s)"),
-                     ("execution_time", "execution time (s)")],
-              "Planning and execution time, H in 0.3-0.5 (cf. Fig. 5)", out / "fig5_timing.png"),
-        _bars(data, [("mistakes", "mistakes per episode")],
-              "Mistakes, H in 0.3-0.5 (cf. Fig. 6)", out / "fig6_mistakes.png"),
-        _bars(data, [("actions", "actions per episode")],
-              "Actions, H in 0.3-0.5 (cf. Fig. 7)", out / "fig7_actions.png"),
-    ]
+def figures(data: list[Row], out: Path) -> dict[Path, bytes]:
+    """The figures' files under ``out``, as PNG bytes (written by the caller, together)."""
+    pngs = {
+        out / "fig5_timing.png": _bars(data, [("planning_time", "planning time (s)"),
+                                              ("execution_time", "execution time (s)")],
+                                       "Planning and execution time, H in 0.3-0.5 (cf. Fig. 5)"),
+        out / "fig6_mistakes.png": _bars(data, [("mistakes", "mistakes per episode")],
+                                         "Mistakes, H in 0.3-0.5 (cf. Fig. 6)"),
+        out / "fig7_actions.png": _bars(data, [("actions", "actions per episode")],
+                                        "Actions, H in 0.3-0.5 (cf. Fig. 7)"),
+    }
     if len(entropies(data)) > 1:
-        paths.append(_sweep(data, out / "fig9_entropy_sweep.png"))
-    return paths
+        pngs[out / "fig9_entropy_sweep.png"] = _sweep(data)
+    return pngs
