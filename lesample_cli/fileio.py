@@ -107,21 +107,26 @@ class _Target:
             raise FileError("empty file name", source="''")
         if "\0" in self.name:
             raise FileError("a file name cannot hold a NUL byte", source=self.name)
-        real = Path(os.path.realpath(self.name))  # a symlink is followed, dangling or not
         try:
-            st = os.stat(real)
+            st = os.stat(self.name)  # follows symlinks, and /dev/stdout's link to a pipe
         except FileNotFoundError:
             st = None
         except OSError as err:
             raise _write_error(self.name, err) from None
         if st is not None and stat.S_ISDIR(st.st_mode):
             raise FileError("is a directory, expected a file", source=self.name)
-        self.real, self.mode = real, (stat.S_IMODE(st.st_mode) if st else None)
-        self.through = st is not None and not stat.S_ISREG(st.st_mode)
+        self.mode = stat.S_IMODE(st.st_mode) if st else None
+        # a device, FIFO or terminal, or a file reached through /dev or /proc (/dev/stdout
+        # redirected to a file is the shell's file: written through, as `>` would)
+        self.through = st is not None and (not stat.S_ISREG(st.st_mode)
+                                           or self.name.startswith(("/dev/", "/proc/")))
         if self.through:
-            if not os.access(real, os.W_OK):
+            self.real = Path(self.name)
+            if not os.access(self.name, os.W_OK):
                 raise FileError("cannot write: permission denied", source=self.name)
             return
+        real = Path(os.path.realpath(self.name))  # a symlink is followed, dangling or not
+        self.real = real
         self._check_parent(real.parent)
 
     def _check_parent(self, parent: Path) -> None:

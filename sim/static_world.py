@@ -11,7 +11,9 @@ see can still be picked, and the hidden one is then uncovered.
 
 from __future__ import annotations
 
-import pybullet as p
+from lesample.sim.quiet import import_pybullet
+
+p = import_pybullet()  # without its banner on stderr: a user error stays one line
 
 from lesample.core.catalogue import Catalogue, default_catalogue
 from lesample.domains.grocery import Action

@@ -118,3 +118,78 @@ def test_the_shell_loop_stops_with_a_stages_code(tmp_path):
     assert done.returncode == errors.FILE_ERROR
     assert done.stderr.strip().splitlines() == [
         "lesample: error: nowhere.yaml: no such file"]
+
+
+# --- what a person sees: the live view ------------------------------------------------------
+
+def run_in_terminal(*args, rows=24, cols=80, timeout=120):
+    """The bytes a terminal of rows x cols receives from ``lesample *args``, and the seconds
+    until the first visible one."""
+    import fcntl
+    import pty
+    import select
+    import struct
+    import termios
+    import time
+
+    pid, fd = pty.fork()
+    if pid == 0:  # the child: lesample on the terminal
+        os.environ.update(COLUMNS=str(cols), LINES=str(rows), TERM="xterm")
+        os.execv(sys.executable, [sys.executable, "-m", "lesample", *args])
+    fcntl.ioctl(fd, termios.TIOCSWINSZ, struct.pack("HHHH", rows, cols, 0, 0))
+    start, first, out = time.monotonic(), None, b""
+    while time.monotonic() - start < timeout:
+        ready, _, _ = select.select([fd], [], [], 0.05)
+        if not ready:
+            continue
+        try:
+            chunk = os.read(fd, 65536)
+        except OSError:
+            break
+        if not chunk:
+            break
+        if first is None and chunk.strip():
+            first = time.monotonic() - start
+        out += chunk
+    os.waitpid(pid, 0)
+    return out.decode("utf-8", "replace"), first
+
+
+def test_the_live_view_logs_every_event_and_shows_something_at_once():
+    import re
+
+    out, first = run_in_terminal("loop", "--scene", "s3", "--entropy", "0.5", "--sim", "symbolic")
+    assert first is not None and first < 3.0  # measured 0.8 s on 2 idle cores
+    text = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", out)
+    assert "starting" in text.split("perceived")[0]  # the first frame, before any work
+    # each event is printed once, as a line of the log (the live region is redrawn)
+    for line in ("perceived 8 objects", "expected tuna_fish_can: mistake 1", "(pick o6)"):
+        logged = [ln for ln in text.replace("\r", "\n").split("\n") if line in ln
+                  and not ln.lstrip().startswith(("✓", "›"))]
+        assert len(logged) == 1, (line, logged)
+    assert "goal reached" in text
+
+
+def test_the_live_region_fits_an_80_by_24_terminal():
+    from rich.console import Console
+
+    from lesample.cli.view import LoopView
+    from lesample.core.catalogue import default_catalogue
+    from lesample.core.scene import load_scene
+    from lesample.loop.perception import belief_from_detections
+    from lesample.methods.base import Decision
+    from lesample.domains.grocery import Action
+    from lesample.sim.synthetic import SyntheticDetector
+
+    catalogue = default_catalogue()
+    scene = load_scene("s3")
+    belief = belief_from_detections(SyntheticDetector(catalogue).detect(scene), catalogue, 4,
+                                    0.5, "confuse", 1)
+    console = Console(width=80, height=24, file=open(os.devnull, "w"), force_terminal=True)
+    view = LoopView(console, "lesample on s3  H = 0.5")
+    plan = [Action.parse(f"(pick o{k % 8 + 1})") for k in range(30)]
+    view("plan", {"decision": Decision({o: "sugar_box" for o in belief.ids()}, plan),
+                  "belief": belief})
+    view.belief = belief
+    lines = console.render_lines(view._render(), console.options, pad=False)
+    assert len(lines) <= 23 and all(sum(len(seg.text) for seg in ln) <= 80 for ln in lines)

@@ -28,6 +28,13 @@ def capture(scene_path: str, state_path: str | None, output: str) -> None:
     from lesample.core.scene import load_scene
     from lesample.sim.static_world import camera_world
 
+    from lesample.detector.frame import sidecar_path
+    from lesample.errors import FileError
+    from lesample.fileio import check_output
+
+    if not output.lower().endswith(".png"):
+        raise FileError("the image must be a .png file", source=output)
+    check_output(sidecar_path(output))  # both outputs judged before the render
     catalogue = default_catalogue()
     scene = load_scene(state_path or scene_path, catalogue)
     world = camera_world(scene, catalogue)

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import os
+
 import click
 
 from lesample.core.catalogue import default_catalogue
 from lesample.cli.common import (OUTPUT, SEED, exit_codes, output_option, sim_option,
                                  view_options, world_options)
-from lesample.errors import ActionFailed, FormatError, ValidationFailed
+from lesample.errors import ActionFailed, FileError, FormatError, ValidationFailed
 from lesample.loop.execution import ExecutionReport, execute_plan
 from lesample.fileio import display_name, dump_json, read_text, write_files
 from lesample.domains.grocery import Action, read_hypothesis
@@ -66,6 +68,8 @@ def execute(plan_path: str, state_path: str, sim: str, problem_path: str | None,
     \b
     Example:  lesample execute plan.txt --state s1 -o observation.json --state-out next.yaml
     """
+    if state_out and os.path.realpath(state_out) == os.path.realpath(output):
+        raise FileError("the same file for -o and --state-out", source=state_out)
     text = read_text(plan_path)
     hypothesis = read_hypothesis(read_text(problem_path) if problem_path else text)
     catalogue = default_catalogue()

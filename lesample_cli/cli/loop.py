@@ -14,6 +14,16 @@ from lesample.fileio import STDIO, dump_json, write_text
 from lesample.loop.planning import PlannerOptions
 
 
+def _run(scene, entropy, method, noise, seed, sim, perception, timeout, planner, sim_options,
+         view) -> dict:
+    from lesample.loop.runner import EpisodeConfig, run_episode
+
+    config = EpisodeConfig(scene=scene, entropy=entropy, method=method, noise=noise, seed=seed,
+                           sim=sim, perception=perception, timeout=timeout, planner=planner,
+                           sim_options=sim_options)
+    return run_episode(config, on_event=view)
+
+
 @click.command(epilog=exit_codes(14, 31, 42, *PLANNER_CODES))
 @click.option("--scene", required=True, help="Scene YAML, or a shipped scene (s1 ... s5).")
 @entropy_option()
@@ -50,22 +60,20 @@ def loop(scene: str, entropy: float, method: str, noise: str, seed: int, sim: st
       lesample loop --scene s1 --entropy 0.4 --sim symbolic -q --json-out - | python -m json.tool
     """
     from lesample.cli.view import LoopView, summary_table
-    from lesample.loop.runner import EpisodeConfig, run_episode
 
     perception = world_perception(sim, perception)
     sim_options = world_options(sim, gui=gui, record=record, snapshot=snapshot, seed=seed)
-    config = EpisodeConfig(scene=scene, entropy=entropy, method=method, noise=noise, seed=seed,
-                           sim=sim, perception=perception, timeout=timeout,
-                           planner=PlannerOptions(search=search, alias=alias, driver=driver,
-                                                  inprocess=fd == "inprocess"),
-                           sim_options=sim_options)
+    planner = PlannerOptions(search=search, alias=alias, driver=driver,
+                             inprocess=fd == "inprocess")
     console = Console(stderr=True)
     title = f"{method} on {scene}  H = {entropy}"
     if quiet:
-        record_ = run_episode(config)
+        record_ = _run(scene, entropy, method, noise, seed, sim, perception, timeout, planner,
+                       sim_options, None)
     else:
-        with LoopView(console, title) as view:
-            record_ = run_episode(config, on_event=view)
+        with LoopView(console, title) as view:  # on screen before the heavy imports
+            record_ = _run(scene, entropy, method, noise, seed, sim, perception, timeout,
+                           planner, sim_options, view)
     if json_out:
         write_text(json_out, dump_json(record_))
     # data on stdout, people on stderr: the summary goes to stdout only when it is alone there

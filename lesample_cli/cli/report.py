@@ -23,12 +23,14 @@ def report(results: str, output: str, command: str | None, no_figures: bool) -> 
     \b
     Example:  lesample report results/symbolic.jsonl -o results/report
     """
-    from lesample.errors import FormatError
+    from lesample.errors import FileError, FormatError
     from lesample.experiment.results import ResultsFile
     from lesample.fileio import check_output, write_files
     from lesample.report.document import document
     from lesample.report.tables import rows
 
+    if not output:
+        raise FileError("empty folder name", source="''")
     out = Path(output)
     check_output(out / "report.md")
     results_file = ResultsFile(results)

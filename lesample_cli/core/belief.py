@@ -27,6 +27,8 @@ import numpy as np
 
 from lesample.core.catalogue import Catalogue, default_catalogue
 from lesample.core.entropy import belief_entropy, object_entropies
+from lesample.core.fields import count, flag, number, plain, text
+from lesample.domains.grocery.pddl import NAME
 from lesample.errors import FormatError
 from lesample.fileio import check_header, display_name, dump_json, load_json
 from lesample.core.scenegraph import BOX, SceneGraph
@@ -118,58 +120,83 @@ def dump_belief(belief: Belief) -> str:
     return dump_json(belief_dict(belief))
 
 
+MAX_OBJECTS = 64
+MAX_SLOTS = 64
+
+
 def _object(entry: Any, k: int, classes: tuple[str, ...], source: str) -> tuple[ObjectBelief, str, Any]:
     def fail(message: str) -> FormatError:
         return FormatError(f"objects[{k}]: {message}", source=source)
 
     if not isinstance(entry, dict) or "id" not in entry or not isinstance(entry.get("probs"), dict):
         raise fail("expected a mapping with 'id' and 'probs'")
+    obj = text(entry["id"], "id", fail)
+    if not NAME.match(obj):
+        raise fail(f"id {obj!r} must match [a-z][a-z0-9_-]*")
     unknown = set(entry["probs"]) - set(classes)
     if unknown:
         raise fail(f"unknown class {sorted(unknown)[0]!r} in probs")
-    try:
-        probs = tuple(float(entry["probs"].get(c, 0.0)) for c in classes)
-        pose = entry.get("pose")
-        pose = tuple(float(v) for v in pose) if pose is not None else None
-    except (TypeError, ValueError):
-        raise fail("probs and pose must be numbers") from None
-    if any(p < 0 or not math.isfinite(p) for p in probs):
-        raise fail(f"object {entry['id']!r}: probabilities must be finite and non-negative")
-    if abs(sum(probs) - 1.0) > SUM_TOL:
-        raise fail(f"object {entry['id']!r}: probabilities sum to {sum(probs):.9f}, not 1")
-    obj = ObjectBelief(str(entry["id"]), probs, pose, bool(entry.get("observed", False)))
-    return obj, str(entry.get("support", "table")), entry.get("slot")
+    probs = tuple(number(entry["probs"].get(c, 0.0), f"probs.{c}", fail) for c in classes)
+    pose = entry.get("pose")
+    if pose is not None and (not isinstance(pose, list) or not 1 <= len(pose) <= 7):
+        raise fail("pose: expected a list of up to 7 numbers")
+    pose = tuple(number(v, "pose", fail) for v in pose) if pose is not None else None
+    if any(p < 0 for p in probs):
+        raise fail(f"object {obj!r}: probabilities must be finite and non-negative")
+    total = sum(probs)
+    if abs(total - 1.0) > SUM_TOL:
+        raise fail(f"object {obj!r}: probabilities sum to {total:.9f}, not 1")
+    if abs(total - 1.0) > 1e-9:  # within the tolerance, but not within numpy's: renormalise
+        probs = tuple(p / total for p in probs)
+    slot = entry.get("slot")
+    slot = count(slot, "slot", 1, MAX_SLOTS, fail) if slot is not None else None
+    belief = ObjectBelief(obj, probs, pose, flag(entry.get("observed"), "observed", fail))
+    return belief, text(entry.get("support"), "support", fail, "table"), slot
 
 
 def parse_belief(data: Any, source: str, catalogue: Catalogue | None = None) -> Belief:
     catalogue = catalogue or default_catalogue()
     check_header(data, FORMAT, VERSION, source, "belief file")
-    classes = tuple(data.get("classes") or ())
+
+    def fail(message: str) -> FormatError:
+        return FormatError(message, source=source)
+
+    classes = data.get("classes")
+    if not isinstance(classes, list) or not classes or not all(isinstance(c, str) for c in classes):
+        raise fail("classes: expected a non-empty list of class names")
+    classes = tuple(classes)
     unknown = [c for c in classes if c not in catalogue]
-    if unknown or not classes:
-        raise FormatError(f"unknown class {unknown[0]!r}" if unknown else "no classes",
-                          source=source)
+    if unknown:
+        raise fail(f"classes: unknown class {unknown[0]!r}")
+    if len(set(classes)) != len(classes):
+        raise fail("classes: a class is listed twice")
     entries = data.get("objects")
     if not isinstance(entries, list):
-        raise FormatError("objects: expected a list", source=source)
+        raise fail("objects: expected a list")
+    if len(entries) > MAX_OBJECTS:
+        raise fail(f"objects: {len(entries)} objects, at most {MAX_OBJECTS}")
+    box = data.get("box") or {}
+    if not isinstance(box, dict):
+        raise fail("box: expected a mapping with 'slots'")
+    slots = count(box.get("slots", 0), "box.slots", 0, MAX_SLOTS, fail)
+    provenance = data.get("provenance") or {}
+    if not isinstance(provenance, dict):
+        raise fail("provenance: expected a mapping")
+    provenance = plain(provenance, "provenance", fail)
     parsed = [_object(e, k, classes, source) for k, e in enumerate(entries)]
     ids = [o.id for o, _, _ in parsed]
     if len(set(ids)) != len(ids):
-        raise FormatError("duplicate object id", source=source)
-    try:
-        slots = int((data.get("box") or {}).get("slots", 0))
-        graph = SceneGraph({o.id: s for o, s, _ in parsed},
-                           {o.id: int(sl) for o, s, sl in parsed if s == BOX and sl is not None},
-                           slots)
-    except (TypeError, ValueError):
-        raise FormatError("box slots and object slots must be integers", source=source) from None
+        raise fail("duplicate object id")
+    graph = SceneGraph({o.id: s for o, s, _ in parsed},
+                       {o.id: sl for o, s, sl in parsed if s == BOX and sl is not None}, slots)
     graph.check(source)
-    belief = Belief(classes, tuple(o for o, _, _ in parsed), graph,
-                    dict(data.get("provenance") or {}))
+    belief = Belief(classes, tuple(o for o, _, _ in parsed), graph, provenance)
     recorded = data.get("entropy")
-    if recorded is not None and abs(float(recorded) - belief.entropy) > ENTROPY_TOL:
-        raise FormatError(f"recorded entropy {recorded} differs from Eq. 1 of its "
-                          f"probabilities ({belief.entropy:.6f})", source=source)
+    if recorded is not None:
+        recorded = number(recorded, "entropy", fail)
+        if abs(recorded - belief.entropy) > ENTROPY_TOL:
+            raise fail(f"recorded entropy {recorded} differs from Eq. 1 of its "
+                       f"probabilities ({belief.entropy:.6f})")
     return belief
 
 

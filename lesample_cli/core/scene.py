@@ -26,6 +26,7 @@ from typing import Any
 
 from lesample import problems
 from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.core.fields import count, number, numbers, plain, text
 from lesample.errors import FormatError
 from lesample.fileio import check_header, display_name, load_yaml
 from lesample.domains.grocery import NAME
@@ -84,55 +85,91 @@ def load_scene(path: str, catalogue: Catalogue | None = None) -> Scene:
     return scene
 
 
+MAX_ITEMS = 64  # items in a scene (the shipped ones have 8)
+MAX_SLOTS = 64  # box floor slots
+MAX_NAME = 200  # characters of a scene's name
+POSE_LENGTH = 7  # x, y, z, qx, qy, qz, qw
+
+
+def _check_sim(sim: dict, fail) -> None:
+    """The simulator state a physical world resumes from (``--state-out`` writes it)."""
+    arms = sim.get("arms")
+    if arms is not None:
+        if not isinstance(arms, dict):
+            raise fail("sim.arms: expected a mapping of arm to joint angles")
+        for side, q in arms.items():
+            if not isinstance(q, list):
+                raise fail(f"sim.arms.{side}: expected a list of numbers")
+            for v in q:
+                number(v, f"sim.arms.{side}", fail)
+    if sim.get("held_by", "right") not in ("left", "right"):
+        raise fail("sim.held_by: expected left or right")
+
+
 def _item(entry: Any, index: int, source: str) -> SceneItem:
+    def fail(message: str) -> FormatError:
+        return FormatError(f"items[{index}]: {message}", source=source)
+
     if not isinstance(entry, dict):
-        raise FormatError(f"items[{index}]: expected a mapping", source=source)
-    try:
-        obj = str(entry["id"]).lower()
-        on = str(entry.get("support", TABLE)).lower()
-        xy = entry.get("xy")
-        pose = entry.get("pose")
-        return SceneItem(
-            id=obj, cls=str(entry["class"]), on=on,
-            slot=int(entry["slot"]) if entry.get("slot") is not None else None,
-            xy=(float(xy[0]), float(xy[1])) if xy is not None else None,
-            yaw=float(entry.get("yaw", 0.0)),
-            pose=tuple(float(v) for v in pose) if pose is not None else None)
-    except (KeyError, TypeError, ValueError, IndexError) as err:
-        raise FormatError(f"items[{index}]: missing or bad field ({err})", source=source) from None
+        raise fail("expected a mapping")
+    for key in ("id", "class"):
+        if key not in entry:
+            raise fail(f"{key}: missing")
+    slot, xy, pose = entry.get("slot"), entry.get("xy"), entry.get("pose")
+    return SceneItem(
+        id=text(entry["id"], "id", fail).lower(), cls=text(entry["class"], "class", fail),
+        on=text(entry.get("support"), "support", fail, TABLE).lower(),
+        slot=count(slot, "slot", 1, MAX_SLOTS, fail) if slot is not None else None,
+        xy=numbers(xy, "xy", 2, fail) if xy is not None else None,  # type: ignore[arg-type]
+        yaw=number(entry.get("yaw", 0.0), "yaw", fail),
+        pose=numbers(pose, "pose", POSE_LENGTH, fail) if pose is not None else None)
 
 
 def parse_scene(data: Any, source: str, catalogue: Catalogue | None = None) -> Scene:
     catalogue = catalogue or default_catalogue()
     check_header(data, FORMAT, VERSION, source, "scene file")
+
+    def fail(message: str) -> FormatError:
+        return FormatError(message, source=source)
+
     box = data.get("box") or {}
-    if not isinstance(box, dict) or not isinstance(box.get("slots"), int):
-        raise FormatError("box: expected a mapping with an integer 'slots'", source=source)
+    if not isinstance(box, dict) or "slots" not in box:
+        raise fail("box: expected a mapping with an integer 'slots'")
+    slots = count(box["slots"], "box.slots", 0, MAX_SLOTS, fail)
     entries = data.get("items")
     if not isinstance(entries, list) or not entries:
-        raise FormatError("items: expected a non-empty list", source=source)
+        raise fail("items: expected a non-empty list")
+    if len(entries) > MAX_ITEMS:
+        raise fail(f"items: {len(entries)} items, at most {MAX_ITEMS}")
+    name = text(data.get("name"), "name", fail, os.path.basename(source))
+    if len(name) > MAX_NAME:
+        raise fail(f"name: longer than {MAX_NAME} characters")
+    sim = data.get("sim")
+    if sim is not None and not isinstance(sim, dict):
+        raise fail("sim: expected a mapping")
+    _check_sim(sim or {}, fail)
     items = tuple(_item(e, k, source) for k, e in enumerate(entries))
     ids = [i.id for i in items]
     for item in items:
         if ids.count(item.id) > 1:
-            raise FormatError(f"duplicate item id {item.id!r}", source=source)
+            raise fail(f"duplicate item id {item.id!r}")
         if not NAME.match(item.id):
-            raise FormatError(f"item id {item.id!r} must match [a-z][a-z0-9_-]*", source=source)
+            raise fail(f"item id {item.id!r} must match [a-z][a-z0-9_-]*")
         if item.cls not in catalogue:
-            raise FormatError(f"item {item.id!r}: unknown class {item.cls!r} (known: "
-                              f"{', '.join(catalogue.names)})", source=source)
+            raise fail(f"item {item.id!r}: unknown class {item.cls!r} (known: "
+                       f"{', '.join(catalogue.names)})")
     xy = box.get("xy")
-    scene = Scene(name=str(data.get("name", os.path.basename(source))), items=items,
-                  box_slots=box["slots"], box_xy=(float(xy[0]), float(xy[1])) if xy else None,
-                  extra=dict(data.get("sim") or {}))
+    scene = Scene(name=name, items=items, box_slots=slots,
+                  box_xy=numbers(xy, "box.xy", 2, fail) if xy is not None else None,  # type: ignore[arg-type]
+                  extra=plain(sim or {}, "sim", fail))
     scene.graph.check(source)
     heavy = [i.id for i in items if catalogue.is_heavy(i.cls)]
     if len(heavy) > scene.box_slots:
-        raise FormatError(f"{len(heavy)} heavy items ({', '.join(heavy)}) but only "
-                          f"{scene.box_slots} box slots", source=source)
+        raise fail(f"{len(heavy)} heavy items ({', '.join(heavy)}) but only "
+                   f"{scene.box_slots} box slots")
     if not heavy and not all(scene.graph.is_packed(i.id) for i in items):
-        raise FormatError("no heavy item: light items can only be packed on top of packed "
-                          "items, so the goal is unreachable", source=source)
+        raise fail("no heavy item: light items can only be packed on top of packed "
+                   "items, so the goal is unreachable")
     return scene
 
 

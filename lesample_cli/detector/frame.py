@@ -25,8 +25,9 @@ import numpy as np
 
 from lesample.detector.camera import Frame
 from lesample.errors import FileError, FormatError
-from lesample.fileio import check_header
+from lesample.fileio import check_header, write_files
 
+MAX_PIXELS = 4096 * 4096  # the head camera renders far fewer
 FORMAT = "lesample-frame"
 VERSION = 1
 # what numpy raises for a damaged archive
@@ -42,7 +43,7 @@ def _crc(rgb: np.ndarray) -> int:
 
 
 def save_frame(path: str | os.PathLike, frame: Frame, box_slots: int) -> Path:
-    """Write the PNG and its sidecar (each atomically); returns the sidecar's path."""
+    """Write the PNG and its sidecar (together, atomically); returns the sidecar's path."""
     from PIL import Image
 
     path, side = Path(path), sidecar_path(path)
@@ -55,20 +56,8 @@ def save_frame(path: str | os.PathLike, frame: Frame, box_slots: int) -> Path:
                         instances=frame.instances.astype(np.int32), names=np.array(frame.names),
                         K=frame.K, T_world_cam=frame.T_world_cam, box_slots=box_slots,
                         rgb_crc32=_crc(frame.rgb))
-    for target, blob in ((path, png), (side, arrays)):
-        _write_bytes(target, blob.getvalue())
+    write_files({path: png.getvalue(), side: arrays.getvalue()})  # both or neither
     return side
-
-
-def _write_bytes(target: Path, blob: bytes) -> None:
-    tmp = target.with_name(f".{target.name}.tmp")
-    try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        tmp.write_bytes(blob)
-        os.replace(tmp, target)
-    except OSError as err:
-        tmp.unlink(missing_ok=True)
-        raise FileError(f"cannot write: {err.strerror or err}", source=str(target)) from None
 
 
 def load_rgb(path: str | os.PathLike) -> np.ndarray:
@@ -79,7 +68,14 @@ def load_rgb(path: str | os.PathLike) -> np.ndarray:
         raise FileError("no such image file", source=source)
     try:
         with Image.open(source) as img:
+            width, height = img.size  # from the header: nothing decoded yet
+            if width * height > MAX_PIXELS:
+                raise FormatError(f"image of {width} x {height} pixels, more than this "
+                                  f"detector reads ({MAX_PIXELS} pixels)", source=source)
             rgb = np.asarray(img.convert("RGB"))
+    except Image.DecompressionBombError:
+        raise FormatError(f"image larger than this detector reads ({MAX_PIXELS} pixels)",
+                          source=source) from None
     except (UnidentifiedImageError, OSError, ValueError, SyntaxError):
         raise FormatError("not an image (PNG expected)", source=source) from None
     return rgb

@@ -121,6 +121,8 @@ class ResultsFile:
                 records.append(self._record(last, len(lines) + 1, strict))
                 self.torn = b""
             except FormatError:
+                if not last.startswith(b"{"):  # not a record of ours cut short: not our file
+                    raise
                 self.torn, self.torn_line = last, len(lines) + 1
         return records
 
