@@ -83,8 +83,25 @@ def read_plan(text: str, source: str = "plan") -> list[str]:
     return actions
 
 
+def _exception_line(output: str) -> str | None:
+    """The exception a Python traceback in ``output`` ends with ("KeyError: 'x'"), if any:
+    a planner's traceback is summed up, never passed through."""
+    # the driver prints a component's stderr as a bytes literal: b'Traceback ...\n  File ...'
+    lines = [ln.rstrip().lstrip("b'\"") if ln.startswith(("b'", 'b"')) else ln.rstrip()
+             for ln in output.replace("\\n", "\n").splitlines()]
+    starts = [k for k, ln in enumerate(lines) if ln.startswith("Traceback (most recent call last)")]
+    if not starts:
+        return None
+    # the frames are indented; the exception's own line is the first one that is not
+    found = [ln.strip("'\"") for ln in lines[starts[-1] + 1:] if ln and not ln[0].isspace()]
+    return _bounded(found[0]) if found and found[0] else "a Python traceback"
+
+
 def _planner_message(output: str) -> str:
     """The translator's own words on why the input was rejected, on one line."""
+    crashed = _exception_line(output)
+    if crashed:
+        return f"the translator failed: {crashed}"
     lines = [ln.strip() for ln in output.splitlines()]
     keep = [ln for ln in lines if ln and not ln.startswith(("INFO", "Parsing...",
             "translate exit code", "Driver aborting", "search exit code", "[t="))]
@@ -112,6 +129,9 @@ def _search_message(output: str) -> str:
 
 def _last_words(output: str) -> str:
     """The last line a crashed planner printed (a traceback's exception line), bounded."""
+    crashed = _exception_line(output)
+    if crashed:
+        return crashed
     lines = [ln.strip() for ln in output.splitlines() if ln.strip()
              and not ln.startswith(("INFO", "Driver aborting"))]
     return _bounded(lines[-1]) if lines else "no output"

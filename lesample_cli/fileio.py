@@ -34,8 +34,8 @@ STDIO = "-"
 MAX_INPUT_BYTES = 64 * 1024 * 1024  # no file the stages exchange comes near this
 
 
-def display_name(path: str | os.PathLike) -> str:
-    return "<stdin>" if str(path) == STDIO else str(path)
+def display_name(path: str | os.PathLike, output: bool = False) -> str:
+    return ("<stdout>" if output else "<stdin>") if str(path) == STDIO else str(path)
 
 
 def _read_error(err: OSError) -> str:

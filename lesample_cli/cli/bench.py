@@ -7,7 +7,7 @@ import time
 
 import click
 
-from lesample.cli.common import (OUTPUT, Finite, exit_codes, fd_option, list_option,
+from lesample.cli.common import (MAX_SECONDS, OUTPUT, Finite, exit_codes, fd_option, list_option,
                                  perception_option, sim_option, world_perception)
 from lesample.core.entropy import NOISE_MODELS
 from lesample.errors import LesampleError
@@ -43,7 +43,7 @@ class SceneName(click.ParamType):
              help=f"Noise models ({', '.join(NOISE_MODELS)}) or 'all' [default: confuse].")
 @click.option("--runs", type=click.IntRange(min=1, max=10_000), default=5, show_default=True,
               help="Runs per method, scene, entropy and noise model.")
-@click.option("--timeout", type=Finite(min=0, min_open=True), default=900.0,
+@click.option("--timeout", type=Finite(min=0, min_open=True, max=MAX_SECONDS), default=900.0,
               show_default=True, help="Episode time limit in seconds (the paper's 15 minutes).")
 @sim_option("symbolic")
 @perception_option("synthetic")

@@ -51,6 +51,7 @@ class Finite(click.FloatRange):
 
 
 SEED = click.IntRange(0, 2 ** 32 - 1)
+MAX_SECONDS = 10 ** 7  # about 4 months: a limit beyond it is a typo (and overflows a timer)
 
 
 class OutputPath(click.ParamType):

@@ -43,7 +43,7 @@ def _outcome(report: ExecutionReport, plan: str) -> None:
                        source=plan)
 
 
-@click.command(epilog=exit_codes(12, 13, 31, 42))
+@click.command(epilog=exit_codes(12, 13, 31, 32, 42))
 @click.argument("plan_path", metavar="PLAN")
 @click.option("--state", "state_path", required=True,
               help="The true world: a scene YAML (or s1 ... s5), or a --state-out file.")
@@ -69,7 +69,7 @@ def execute(plan_path: str, state_path: str, sim: str, problem_path: str | None,
     Example:  lesample execute plan.txt --state s1 -o observation.json --state-out next.yaml
     """
     if state_out and os.path.realpath(state_out) == os.path.realpath(output):
-        raise FileError("the same file for -o and --state-out", source=state_out)
+        raise FileError("the same file for -o and --state-out", source=display_name(state_out, output=True))
     text = read_text(plan_path)
     hypothesis = read_hypothesis(read_text(problem_path) if problem_path else text)
     catalogue = default_catalogue()

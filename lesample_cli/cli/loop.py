@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 from rich.console import Console
 
-from lesample.cli.common import (OUTPUT, PLANNER_CODES, Finite, entropy_option, exit_codes,
+from lesample.cli.common import (MAX_SECONDS, OUTPUT, PLANNER_CODES, Finite, entropy_option, exit_codes,
                                  fd_option, method_option, noise_option, perception_option,
                                  seed_option, sim_option, view_options, world_options,
                                  world_perception)
@@ -32,7 +32,7 @@ def _run(scene, entropy, method, noise, seed, sim, perception, timeout, planner,
 @seed_option
 @sim_option("pybullet")
 @perception_option(None)
-@click.option("--timeout", type=Finite(min=0, min_open=True), default=900.0,
+@click.option("--timeout", type=Finite(min=0, min_open=True, max=MAX_SECONDS), default=900.0,
               show_default=True,
               help="Seconds of episode time (planning + motion planning + robot time).")
 @click.option("--json-out", type=OUTPUT, default=None,

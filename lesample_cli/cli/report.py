@@ -35,9 +35,6 @@ def report(results: str, output: str, command: str | None, no_figures: bool) -> 
     check_output(out / "report.md")
     results_file = ResultsFile(results)
     records = results_file.load(strict=True)
-    if results_file.torn:
-        click.echo(f"report: {results}: line {results_file.torn_line} is incomplete (a bench "
-                   "still writing, or one cut short); left out", err=True)
     if not rows(records):
         raise FormatError("no finished episodes", source=results)
     pngs = {}
@@ -46,4 +43,7 @@ def report(results: str, output: str, command: str | None, no_figures: bool) -> 
         pngs = figures(rows(records), out)
     text = document(records, results, list(pngs), command)
     write_files({out / "report.md": text, **pngs})  # all of them or none
+    if results_file.torn:
+        click.echo(f"report: {results}: line {results_file.torn_line} is incomplete (a bench "
+                   "still writing, or one cut short); left out", err=True)
     click.echo(f"report: {out / 'report.md'} and {len(pngs)} figures", err=True)

@@ -61,6 +61,7 @@ def check_record(record: Any, number: int, source: str) -> None:
             raise fail(f"{name}: {why}")
     if not 0 <= record["entropy"] <= 1:
         raise fail("entropy: expected a number in [0, 1]")
+    _check_task(record, fail)
     result = record.get("result")
     if result is None:
         if not isinstance(record.get("error"), str):
@@ -74,6 +75,35 @@ def check_record(record: Any, number: int, source: str) -> None:
         why = _type_error(result[name], kind)
         if why:
             raise fail(f"result.{name}: {why}")
+
+
+def _check_task(record: dict, fail) -> None:
+    """The fields the report rebuilds a task from: they must name known parts."""
+    from lesample.core.entropy import NOISE_MODELS
+    from lesample.loop.perception import DETECTORS
+    from lesample.loop.world import SIMULATORS
+
+    seed = record.get("seed")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise fail("seed: expected an integer >= 0")
+    if record["noise"] not in NOISE_MODELS:
+        raise fail(f"noise: unknown noise model {record['noise'][:40]!r}")
+    sim, perception = record.get("sim", "symbolic"), record.get("perception", "synthetic")
+    if not isinstance(sim, str) or sim not in SIMULATORS:
+        raise fail(f"sim: unknown simulator {str(sim)[:40]!r}")
+    if not isinstance(perception, str) or perception not in SIMULATORS[sim].perceptions:
+        raise fail(f"perception: {str(perception)[:40]!r} cannot perceive the {sim} world")
+    config = record.get("config", {})
+    if not isinstance(config, dict):
+        raise fail("config: expected a mapping")
+    if not isinstance(config.get("planner", {}), dict):
+        raise fail("config.planner: expected a mapping")
+    timeout = config.get("timeout", 900)
+    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not math.isfinite(timeout):
+        raise fail("config.timeout: expected a finite number")
+    for name in ("sim", "perception"):
+        if not isinstance(config.get(name, ""), str):
+            raise fail(f"config.{name}: expected a name")
 
 
 class ResultsFile:
