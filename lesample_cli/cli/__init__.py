@@ -16,7 +16,7 @@ from typing import NoReturn
 import click
 
 from lesample import __version__
-from lesample.errors import INTERNAL_ERROR, INTERRUPTED, LesampleError
+from lesample.errors import INTERNAL_ERROR, INTERRUPTED, LesampleError, one_line
 
 SUBCOMMANDS = {
     "capture": "lesample.cli.capture:capture",
@@ -24,6 +24,7 @@ SUBCOMMANDS = {
     "sample": "lesample.cli.sample:sample",
     "plan": "lesample.cli.plan:plan",
     "execute": "lesample.cli.execute:execute",
+    "update": "lesample.cli.update:update",
     "loop": "lesample.cli.loop:loop",
     "bench": "lesample.cli.bench:bench",
     "report": "lesample.cli.report:report",
@@ -37,6 +38,7 @@ HELP = {
     "sample": "Belief to PDDL problem: draw one scene-graph hypothesis.",
     "plan": "Solve a PDDL problem with Fast Downward.",
     "execute": "Run a plan on the (simulated) world, validating after every pick.",
+    "update": "Fold an observation into a belief: seen classes collapse, the structure moves.",
     "loop": "The full LESAMPLE loop (Algorithm 1) on a scene.",
     "bench": "The paper's experiment: every method on every task, to a results file.",
     "report": "Results file to a Markdown report with Table I and the figures.",
@@ -45,8 +47,9 @@ HELP = {
 }
 
 
-def fail(message: str, code: int) -> NoReturn:
-    click.echo(f"lesample: error: {message}", err=True)
+def fail(message: str, code: int, kind: str = "error") -> NoReturn:
+    """The one line a non-zero exit prints, and the exit."""
+    click.echo(f"lesample: {kind}: {one_line(message)}", err=True)
     sys.exit(code)
 
 
@@ -64,6 +67,23 @@ class LazyGroup(click.Group):
         with formatter.section("Commands"):
             formatter.write_dl([(name, HELP.get(name, "")) for name in SUBCOMMANDS])
 
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        """click's main, but a bad command line is one line too (exit 2), like every error."""
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode, **extra)
+        try:
+            code = super().main(args, prog_name, complete_var, False, **extra)
+        except click.exceptions.NoArgsIsHelpError as err:
+            err.show()
+            sys.exit(err.exit_code)
+        except click.ClickException as err:
+            where = f"{err.ctx.command_path}: " if getattr(err, "ctx", None) else ""
+            hint = f" (see '{err.ctx.command_path} --help')" if getattr(err, "ctx", None) else ""
+            fail(f"{where}{err.format_message()}{hint}", err.exit_code)
+        except click.Abort:
+            fail("interrupted", INTERRUPTED)
+        sys.exit(code if isinstance(code, int) else 0)
+
     def invoke(self, ctx: click.Context):
         from lesample.fd_wrapper.process import Terminated, raise_on_termination
 
@@ -71,7 +91,7 @@ class LazyGroup(click.Group):
         try:
             return super().invoke(ctx)
         except LesampleError as err:
-            fail(str(err), err.exit_code)
+            fail(str(err), err.exit_code, err.kind)
         except Terminated as err:
             fail(f"interrupted ({err})", INTERRUPTED)
         except KeyboardInterrupt:

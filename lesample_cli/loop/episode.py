@@ -26,7 +26,7 @@ from typing import Any, Callable
 from lesample.core.belief import Belief
 from lesample.core.catalogue import Catalogue
 from lesample.core.planner import Deadline
-from lesample.errors import LesampleError, PlannerTimeout
+from lesample.errors import NoPlanError, PlannerTimeout, UnsolvableError
 from lesample.loop.execution import validate
 from lesample.domains.grocery import Action, goal_reached
 from lesample.methods import Method
@@ -211,7 +211,7 @@ class Episode:
             r.trace.append({"decision": "failed", "error": str(err), "exit_code": err.exit_code})
             self.emit("timeout", {"error": err, "belief": belief})
             return None
-        except LesampleError as err:
+        except (UnsolvableError, NoPlanError) as err:  # a planner fault propagates (40, 41)
             r.stop_reason = f"no plan: {err}"
             return None
         finally:
