@@ -28,6 +28,7 @@ PDDL_ERROR = 32  # the planner rejected the PDDL
 PLANNER_NOT_FOUND = 40
 PLANNER_ERROR = 41  # the planner crashed or said something we do not understand
 MISSING_DEPENDENCY = 42  # an optional package a command needs is not installed
+NO_DISPLAY = 43  # --gui asked for a window, and there is no display to open it on
 
 INTERRUPTED = 130  # Ctrl-C, as a shell reports SIGINT
 
@@ -48,6 +49,7 @@ EXIT_CODES: dict[int, str] = {
     PLANNER_NOT_FOUND: "Fast Downward was not found",
     PLANNER_ERROR: "the planner failed in an unexpected way",
     MISSING_DEPENDENCY: "an optional package the command needs is not installed",
+    NO_DISPLAY: "--gui needs a display, and none is available (use --record for a video)",
     INTERRUPTED: "interrupted (Ctrl-C)",
 }
 
@@ -100,3 +102,7 @@ class PlannerError(LesampleError):
 
 class MissingDependency(LesampleError):
     exit_code = MISSING_DEPENDENCY
+
+
+class NoDisplay(LesampleError):
+    exit_code = NO_DISPLAY

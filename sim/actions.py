@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from lesample.sim import digit
+from lesample.sim import digit, stance as stances
 from lesample.sim.motion import CollisionChecker, Held, birrt, time_parameterize
 from lesample.sim.stage import DT, Stage
 
@@ -33,7 +33,6 @@ HOVER = 0.016  # m: a placed item is released this far above its surface: the he
 # item onto what is below and shoves it (it toppled s2's stack on the big can)
 SEAL_GAP = 0.008  # m: the cup stops this far above a top face and the suction pulls the item up
 # (a tilted cup pressed onto the face would shove the item)
-PLACE_SAMPLES = 40  # placement poses sampled per place
 PATH_TRIES = 5  # (contact, configuration) candidates given to BiRRT per action
 ATTACH_TIME = 0.3  # s: the suction seals (ours)
 RELEASE_TIME = 0.4  # s: vent and let the item settle (ours)
@@ -42,8 +41,9 @@ GRIP_FORCE = 1000.0  # N: the suction constraint's strength
 # Fraction of the joint speed limits the arms move at: at the full limits (FACTS.md) the
 # hand would pass 3 m/s and fling what it holds.
 SPEED_SCALE = 0.5
+STANCE_TRIES = 4  # other stances tried when the current one reaches nothing
+ARM_SPAN = 0.62  # m: horizontally, the most a shoulder reaches at the table top (sim/digit.py)
 MAX_JUMP = 0.35  # rad: the most one joint may turn between points 2 cm apart on a vertical move
-MARGIN = 0.015  # m: clearance kept from tote walls and neighbours when sampling places
 
 
 @dataclass
@@ -74,6 +74,9 @@ class Hands:
         self.on_step = on_step
         self.robot_time = 0.0
         self.compute_time = 0.0
+        self.stance = stances.HOME
+        self.stances = stances.stances(stage.table_top)
+        self.walks = 0  # base moves made
 
     # ---- moving the real (simulated) arm -------------------------------------------
     def _hold(self) -> None:
@@ -189,27 +192,104 @@ class Hands:
 
     # ---- the actions --------------------------------------------------------------------
     def pick(self, obj: str) -> Outcome:
-        """Suction onto the top of ``obj`` at its simulator pose, lift it LIFT clear."""
+        """Suction onto the top of ``obj`` at its simulator pose, lift it LIFT clear; from
+        the current stance, or else from the first other stance that reaches it."""
         start = (self.robot_time, self.compute_time)
         position, _ = self.stage.pose(obj)
         lo, hi = self.stage.aabb(obj)
         contact = np.array([position[0], position[1], hi[2] + SEAL_GAP])
         body = self.stage.bodies[obj]
-        reasons = []
-        for arm in self.arms_by_distance(contact):
-            cands = ((up, at, None) for up, at in self.configurations(arm, contact))
-            found = self._timed(self.plan_to, arm, cands, {body})
-            if isinstance(found, str):
+
+        def attempt():
+            reasons = []
+            for arm in self.arms_by_distance(contact):
+                cands = ((up, at, None) for up, at in self.configurations(arm, contact))
+                found = self._timed(self.plan_to, arm, cands, {body})
+                if not isinstance(found, str):
+                    return arm, found
                 reasons.append(f"{arm.side} arm: {found}")
-                continue
-            path, up, _ = found
-            self.follow(arm, path)
-            self.follow(arm, up[::-1])
-            self._attach(obj, arm, hi[2] - lo[2])
-            self.dwell(ATTACH_TIME)
-            self.follow(arm, up)
-            return self._done(start)
-        return self._done(start, f"cannot pick {obj}: " + "; ".join(reasons))
+            return "; ".join(reasons)
+
+        got = self.from_a_stance(contact, attempt)
+        if isinstance(got, str):
+            return self._done(start, f"cannot pick {obj}: {got}")
+        arm, (path, up, _) = got
+        self.follow(arm, path)
+        self.follow(arm, up[::-1])
+        self._attach(obj, arm, hi[2] - lo[2])
+        self.dwell(ATTACH_TIME)
+        self.follow(arm, up)
+        return self._done(start)
+
+    # ---- stances ------------------------------------------------------------------------
+    def stance_order(self, point) -> list[stances.Stance]:
+        """The current stance, then up to STANCE_TRIES others whose nearer shoulder stands
+        within ARM_SPAN of ``point`` (horizontally), the shortest walk first."""
+        table = self.stage.table_top
+
+        def span(s: stances.Stance) -> float:
+            c, d = math.cos(s.yaw), math.sin(s.yaw)
+            return min(math.hypot(s.x + c * sx - d * sy - point[0], s.y + d * sx + c * sy - point[1])
+                       for sx, sy in ((digit.SHOULDER[0], digit.SHOULDER[1]),
+                                      (digit.SHOULDER[0], -digit.SHOULDER[1])))
+
+        others = [s for s in self.stances if s != self.stance and span(s) <= ARM_SPAN]
+        others.sort(key=lambda s: (stances.walk_length(self.stance, s, table), span(s)))
+        return [self.stance] + others[:STANCE_TRIES]
+
+    def stand(self, where: stances.Stance) -> None:
+        """Put the robot's bodies at ``where`` (no time passes: for planning, or a walk)."""
+        self.robot.move_base(where.x, where.y, where.yaw)
+        self._hold()
+
+    def from_a_stance(self, point, attempt, carrying: digit.Arm | None = None):
+        """``attempt()`` (a plan, or the reason there is none) from the current stance, else
+        from the others of ``stance_order``; a plan found elsewhere walks there first (the
+        carrying arm brought home before the walk). Returns the plan or every reason."""
+        origin, reasons, to_home = self.stance, [], None
+        for where in self.stance_order(point):
+            if where != origin:
+                if carrying is not None and to_home is None:
+                    to_home = self._carry_home(carrying)
+                    if to_home is None:
+                        reasons.append("the held item cannot be carried home to walk")
+                        break
+                saved = dict(self.q)
+                if carrying is not None:
+                    self.q[carrying.side] = carrying.home()
+                self.stand(where)
+            found = attempt()
+            if where != origin:
+                self.q = saved
+                self.stand(origin)
+            if not isinstance(found, str):
+                if where != origin:
+                    if carrying is not None and len(to_home) > 1:
+                        self.follow(carrying, to_home)
+                    self.walk(where)
+                return found
+            reasons.append(f"{_label(where)}: {found}")
+        return reasons[0] + (f" (and {len(reasons) - 1} other stances)" if len(reasons) > 1
+                             else "")
+
+    def _carry_home(self, arm: digit.Arm):
+        """A path that brings ``arm`` (and what it holds) home, [q] when it is there; None
+        when there is none."""
+        if np.allclose(self.q[arm.side], arm.home()):
+            return [self.q[arm.side]]
+        path = self._timed(birrt, self.checker(arm), self.q[arm.side], arm.home())
+        self.restore(arm)
+        return path
+
+    def walk(self, where: stances.Stance) -> None:
+        """The planar base move to ``where``: its walking time is robot time; physics runs
+        for the standstill at the end (the items rest meanwhile; nothing touches them)."""
+        seconds = stances.walk_time(self.stance, where, self.stage.table_top)
+        self.stand(where)
+        self.stance = where
+        self.walks += 1
+        self.dwell(stances.SETTLE)
+        self.robot_time += seconds - stances.SETTLE
 
     def _attach(self, obj: str, arm: digit.Arm, height: float) -> None:
         body = self.stage.bodies[obj]
@@ -226,15 +306,19 @@ class Hands:
         return Outcome(failure is None, failure, self.robot_time - start[0],
                        self.compute_time - start[1])
 
-    def place(self, spots, surface: int) -> Outcome:
+    def place(self, spots, surface: int, point=None) -> Outcome:
         """Lower the held item onto the first feasible of ``spots`` (x, y, bottom z, yaw) on
-        body ``surface``, release it, retreat and go home."""
+        body ``surface``, release it, retreat and go home; from the current stance, or else
+        from the first other stance (around ``point``, the first spot's) that reaches one."""
         start = (self.robot_time, self.compute_time)
         grip = self.grip
         if grip is None:
             return self._done(start, "the hand is empty")
         arm, held = grip.arm, grip.held
         original = held.orientation
+        spots = list(spots)
+        if not spots:
+            return self._done(start, f"cannot place {grip.obj}: no free spot to sample")
 
         def candidates():
             for x, y, bottom, yaw in spots:
@@ -244,10 +328,15 @@ class Hands:
                     yield up, q_at, yaw
                     break
 
-        found = self._timed(self.plan_to, arm, candidates(), {surface})
-        if isinstance(found, str):
+        def attempt():
+            found = self._timed(self.plan_to, arm, candidates(), {surface})
             held.orientation = original
             self.restore(arm)
+            return found
+
+        point = spots[0][:2] if point is None else point
+        found = self.from_a_stance(point, attempt, carrying=arm)
+        if isinstance(found, str):
             return self._done(start, f"cannot place {grip.obj}: {found}")
         path, up, yaw = found
         turn = abs(_wrap(yaw - p.getEulerFromQuaternion(original)[2]))
@@ -272,6 +361,11 @@ class Hands:
             return False
         self.follow(arm, path)
         return True
+
+
+def _label(where: stances.Stance) -> str:
+    side = "far" if where.far else "near"
+    return f"from the {side} side at y {where.y:+.2f}"
 
 
 def _wrap(angle: float) -> float:

@@ -46,9 +46,15 @@ GREY, DARK = (0.55, 0.57, 0.6, 1.0), (0.2, 0.22, 0.25, 1.0)
 
 @dataclass
 class Arm:
-    side: str  # "left" (+y) or "right" (-y)
+    side: str  # "left" (+y) or "right" (-y) of the robot
     body: int
     shoulder: np.ndarray  # world position of the spherical shoulder
+    yaw: float = 0.0  # the robot's heading (its stance, sim/stance.py): 0 faces +x
+
+    @property
+    def frame(self) -> np.ndarray:
+        """Rotation from the robot's frame to the world's."""
+        return _rz(self.yaw)
 
     @property
     def sign(self) -> float:
@@ -63,10 +69,29 @@ class Digit:
     client: int
     torso: int
     arms: dict[str, Arm]
+    base: tuple[float, float, float] = (0.0, 0.0, 0.0)  # x, y, yaw of the pelvis on the floor
 
     @property
     def bodies(self) -> tuple[int, ...]:
         return (self.torso,) + tuple(a.body for a in self.arms.values())
+
+    def move_base(self, x: float, y: float, yaw: float) -> None:
+        """Stand at (x, y) facing ``yaw``: the torso and both arms' bases go there (the
+        joints keep their values). The legs' steps are not simulated (FACTS.md: fixed legs)."""
+        self.base = (float(x), float(y), float(yaw))
+        orn = p.getQuaternionFromEuler((0, 0, yaw))
+        p.resetBasePositionAndOrientation(self.torso, [x, y, layout.PELVIS_HEIGHT], orn,
+                                          physicsClientId=self.client)
+        for arm in self.arms.values():
+            arm.yaw = float(yaw)
+            arm.shoulder = np.array([x, y, 0.0]) + _rz(yaw) @ _shoulder_local(arm.side)
+            p.resetBasePositionAndOrientation(arm.body, arm.shoulder.tolist(), orn,
+                                              physicsClientId=self.client)
+
+
+def _shoulder_local(side: str) -> np.ndarray:
+    x, y, z = SHOULDER
+    return np.array([x, (1.0 if side == "left" else -1.0) * y, layout.PELVIS_HEIGHT + z])
 
 
 def _capsule(client: int, radius: float, length: float, rgba, below: float):
@@ -89,9 +114,7 @@ def _cup(client: int):
 
 
 def _arm(client: int, side: str) -> Arm:
-    sign = 1.0 if side == "left" else -1.0
-    x, y, z = SHOULDER
-    shoulder = np.array([x, sign * y, layout.PELVIS_HEIGHT + z])
+    shoulder = _shoulder_local(side)
     upper = _capsule(client, ARM_RADIUS, UPPER_ARM - 2 * ARM_RADIUS, GREY, UPPER_ARM / 2)
     fore = _capsule(client, FOREARM_RADIUS, FOREARM - 2 * FOREARM_RADIUS, GREY, FOREARM / 2)
     shapes = [(-1, -1), (-1, -1), upper, fore, _cup(client)]
@@ -195,7 +218,7 @@ def ik_solutions(arm: Arm, contact, direction) -> list[np.ndarray]:
     a = elbow - arm.shoulder
     if abs(np.linalg.norm(a) - UPPER_ARM) > 1e-6:
         return []
-    a = a / UPPER_ARM
+    a, d = arm.frame.T @ (a / UPPER_ARM), arm.frame.T @ d  # in the robot's frame
     out = []
     for roll, pitch in _shoulder_angles(a):
         for yaw, bend in _arm_angles(roll, pitch, d):
@@ -240,7 +263,7 @@ def _rz(a: float) -> np.ndarray:
 def forward(arm: Arm, q) -> tuple[np.ndarray, np.ndarray]:
     """The cup's contact point and the forearm's direction at joints ``q`` (closed form)."""
     down = np.array([0.0, 0.0, -1.0])
-    r0 = _rx(q[0]) @ _ry(q[1])
+    r0 = arm.frame @ _rx(q[0]) @ _ry(q[1])
     d = r0 @ _rz(q[2]) @ _ry(q[3] + ELBOW_ZERO) @ down
     return arm.shoulder + UPPER_ARM * (r0 @ down) + REACH * d, d
 

@@ -14,10 +14,10 @@ import numpy as np
 
 from lesample.core.catalogue import ItemClass
 from lesample.sim import layout
-from lesample.sim.actions import MARGIN, PLACE_SAMPLES
 from lesample.sim.stage import Stage, slot_centres
 
-REACH_X, REACH_Y = 0.48, 0.60  # m, world: how far out and to the side put-downs may go
+PLACE_SAMPLES = 40  # placement poses sampled per place
+MARGIN = 0.015  # m: clearance kept from tote walls and neighbours when sampling places
 
 
 def footprint(item: ItemClass, yaw: float) -> tuple[float, float]:
@@ -68,19 +68,23 @@ def top_spots(stage: Stage, below: str, item: ItemClass, yaw: float, rng):
             yield x, y, hi[2], yaw
 
 
-def table_spots(stage: Stage, item: ItemClass, yaw: float, side: float, held: str, rng):
-    """Free table beside the tote on the arm's side, within REACH_X and REACH_Y of the robot
-    (the band sim/digit.py's arm reaches from above): clear of every other item and the tote."""
+def table_spots(stage: Stage, item: ItemClass, yaw: float, held: str, near, rng):
+    """Free table anywhere on the table top (the robot walks to reach it), clear of every
+    other item and of the tote by MARGIN, the spots nearest ``near`` (world x, y: the
+    holding arm's shoulder) first."""
     fx, fy = footprint(item, yaw)
     x0, x1, y0, y1 = stage.tote_inner()
     wall = layout.BOX_WALL + MARGIN
-    near = layout.TABLE_CENTER[0] - layout.TABLE_SIZE[0] / 2
-    xs = (near + fx + MARGIN, REACH_X - fx)
-    ys = ((y1 if side > 0 else -y0) + wall + fy, REACH_Y - fy)
+    table = stage.table_top
+    (cx, cy), (sx, sy) = table.center, table.size
     boxes = [stage.aabb(o) for o in stage.bodies if o != held]
     boxes.append((np.array([x0 - wall, y0 - wall]), np.array([x1 + wall, y1 + wall])))
-    for _ in range(PLACE_SAMPLES * 5):
-        x, y = rng.uniform(*xs), side * rng.uniform(*ys)
+    free = []
+    for _ in range(PLACE_SAMPLES * 10):
+        x = rng.uniform(cx - sx / 2 + fx + MARGIN, cx + sx / 2 - fx - MARGIN)
+        y = rng.uniform(cy - sy / 2 + fy + MARGIN, cy + sy / 2 - fy - MARGIN)
         if all(x + fx + MARGIN < lo[0] or x - fx - MARGIN > hi[0] or
                y + fy + MARGIN < lo[1] or y - fy - MARGIN > hi[1] for lo, hi in boxes):
-            yield x, y, layout.TABLE_TOP_Z, yaw
+            free.append((x, y))
+    free.sort(key=lambda q: np.hypot(q[0] - near[0], q[1] - near[1]))
+    return [(x, y, layout.TABLE_TOP_Z, yaw) for x, y in free[:PLACE_SAMPLES]]

@@ -11,6 +11,8 @@ inverse kinematics, placement sampling and motion planning.
 
 from __future__ import annotations
 
+import os
+import sys
 import time
 from dataclasses import replace
 from typing import Callable
@@ -25,11 +27,13 @@ from lesample.core.catalogue import Catalogue, default_catalogue
 from lesample.domains.grocery import Action, slot_number, violation
 from lesample.core.scene import Scene
 from lesample.core.scenegraph import BOX, HAND, TABLE
+from lesample.errors import NoDisplay
 from lesample.loop.world import Observation
 from lesample.sim import digit, layout, placement
 from lesample.sim.actions import Hands
 from lesample.sim.motion import seed_ompl
 from lesample.sim.recording import Recorder, write_snapshot
+from lesample.sim.scene_layout import check_layout
 from lesample.sim.stage import DT, SETTLE_TIME, build_stage, derive_graph, physical_errors
 
 # Who names the item in the hand: (object id, true class) -> class. The paper's Validate
@@ -37,8 +41,24 @@ from lesample.sim.stage import DT, SETTLE_TIME, build_stage, derive_graph, physi
 Identify = Callable[[str, str], str]
 
 
+ALTERNATIVES = 3  # other free slots, or other clear packed tops, tried when a place fails
+
+
 def true_class(obj: str, cls: str) -> str:
     return cls
+
+
+def connect(gui: bool) -> int:
+    """A pybullet client: a window with ``gui``, else headless. NoDisplay (one line, its
+    own exit code) where there is no display to open a window on."""
+    if gui and sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or
+                                                         os.environ.get("WAYLAND_DISPLAY")):
+        raise NoDisplay("--gui needs a display and DISPLAY is not set (record a video with "
+                        "--record instead)")
+    client = p.connect(p.GUI if gui else p.DIRECT)
+    if client < 0:
+        raise NoDisplay("--gui: pybullet could not open a window on this display")
+    return client
 
 
 class PybulletWorld:
@@ -48,10 +68,12 @@ class PybulletWorld:
                  record: str | None = None, snapshot: str | None = None, seed: int = 0,
                  identify: Identify = true_class):
         self.catalogue = catalogue or default_catalogue()
+        check_layout(scene, self.catalogue)
         self.initial, self.classes = scene, scene.classes
         self.heavy = {o: self.catalogue.is_heavy(c) for o, c in self.classes.items()}
         self.snapshot, self.identify, self.gui = snapshot, identify, gui
-        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        self.client = None
+        self.client = connect(gui)
         p.setGravity(0, 0, -9.81, physicsClientId=self.client)
         p.setTimeStep(DT, physicsClientId=self.client)
         seed_ompl(seed)
@@ -104,12 +126,12 @@ class PybulletWorld:
             return Observation(str(action), False, failure=why, graph=self.graph)
         obj = action.obj
         if action.is_pick:
-            outcome = self.hands.pick(obj)
+            outcome, done = self.hands.pick(obj), action
         else:
-            outcome = self.hands.place(self._spots(action), self._surface(action))
+            outcome, done = self._place(action)
         self.graph = derive_graph(self.stage, self.held)
         failure = outcome.failure
-        expected = self._expected(action)
+        expected = self._expected(done)
         if failure is None and (self.graph.support[obj], self.graph.slot.get(obj)) != expected:
             failure = (f"{obj} ended on {self.graph.support[obj]}, not on {expected[0]}"
                        + (f" slot {expected[1]}" if expected[1] else ""))
@@ -117,6 +139,41 @@ class PybulletWorld:
         return Observation(str(action), failure is None, picked_class=seen, failure=failure,
                            robot_time=outcome.robot_time, compute_time=outcome.compute_time,
                            graph=self.graph)
+
+    def _place(self, action: Action):
+        """Place as ``action`` says, or, where no pose of its destination can be reached
+        without collision from any stance, at up to ALTERNATIVES other destinations of the
+        same kind (another free slot, another clear packed top; nearest first): the
+        observation's scene graph then says where the item went. Returns the outcome and
+        the action carried out."""
+        reasons, spent = [], [0.0, 0.0]
+        for done in self._destinations(action):
+            outcome = self.hands.place(self._spots(done), self._surface(done))
+            spent[0] += outcome.robot_time
+            spent[1] += outcome.compute_time
+            if outcome.success:
+                return replace(outcome, robot_time=spent[0], compute_time=spent[1]), done
+            reasons.append(outcome.failure)
+        failure = reasons[0] + (f"; nor at {len(reasons) - 1} other destinations"
+                                if len(reasons) > 1 else "")
+        return replace(outcome, failure=failure, robot_time=spent[0], compute_time=spent[1]), action
+
+    def _destinations(self, action: Action) -> list[Action]:
+        obj, graph = action.obj, self.graph
+        if action.name == "pack-heavy":
+            taken = set(graph.slot.values())
+            want = slot_number(action.args[1])
+            centres = layout.slot_centers(self.stage.box_slots, self.stage.box_xy)
+            free = [k for k in range(1, self.stage.box_slots + 1) if k not in taken and k != want]
+            free.sort(key=lambda k: np.hypot(*np.subtract(centres[k - 1], centres[want - 1])))
+            return [action] + [Action("pack-heavy", (obj, f"slot{k}")) for k in free[:ALTERNATIVES]]
+        if action.name == "pack-light":
+            target = self.stage.pose(action.args[1])[0]
+            tops = [o for o in graph.support if o not in (obj, action.args[1])
+                    and graph.is_packed(o) and graph.is_clear(o)]
+            tops.sort(key=lambda o: float(np.linalg.norm(self.stage.pose(o)[0][:2] - target[:2])))
+            return [action] + [Action("pack-light", (obj, o)) for o in tops[:ALTERNATIVES]]
+        return [action]
 
     @staticmethod
     def _expected(action: Action) -> tuple[str, int | None]:
@@ -140,8 +197,8 @@ class PybulletWorld:
             return placement.slot_spots(self.stage, slot, item, yaw, self.rng)
         if action.name == "pack-light":
             return placement.top_spots(self.stage, action.args[1], item, yaw, self.rng)
-        side = self.hands.grip.arm.sign
-        return placement.table_spots(self.stage, item, yaw, side, obj, self.rng)
+        shoulder = self.hands.grip.arm.shoulder
+        return placement.table_spots(self.stage, item, yaw, obj, shoulder[:2], self.rng)
 
     def scene(self) -> Scene:
         items = []

@@ -1,7 +1,7 @@
 """The physical stage: table, tote and the scene's items as dynamic bodies, settled by the
 physics; and what their poses say, read back as a scene graph and judged against the goal.
 
-Items are created where the scene says (``sim.static_world.placements``: on the table at
+Items are created where the scene says (``sim.fixtures.placements``: on the table at
 their ``xy``, centred on their support, in their slot), or at the world ``pose`` a previous
 run wrote, then the physics runs until they rest, so a stack stands as physics has it.
 """
@@ -18,7 +18,7 @@ from lesample.core.scene import Scene
 from lesample.core.scenegraph import BOX, HAND, TABLE, SceneGraph
 from lesample.sim import layout
 from lesample.sim.bodies import create_item
-from lesample.sim.static_world import build_fixtures, placements
+from lesample.sim.fixtures import PARKED, box_xy, build_fixtures, placements
 
 DT = 1.0 / 240.0  # pybullet's default step
 SETTLE_TIME = 1.0  # s of physics before the episode starts
@@ -35,6 +35,14 @@ class Stage:
     items: dict[str, ItemClass]
     box_slots: int
     box_xy: tuple[float, float]
+
+    @property
+    def table_top(self) -> layout.Table:
+        return layout.table(self.box_slots)
+
+    @property
+    def box_outer(self) -> tuple[float, float, float]:
+        return layout.tote(self.box_slots).outer
 
     @property
     def table(self) -> int:
@@ -55,8 +63,8 @@ class Stage:
     def tote_inner(self):
         """World (x_min, x_max, y_min, y_max) inside the tote's walls."""
         cx, cy, _ = layout.table_to_world(self.box_xy)
-        hx = layout.BOX_OUTER[0] / 2 - layout.BOX_WALL
-        hy = layout.BOX_OUTER[1] / 2 - layout.BOX_WALL
+        hx = self.box_outer[0] / 2 - layout.BOX_WALL
+        hy = self.box_outer[1] / 2 - layout.BOX_WALL
         return cx - hx, cx + hx, cy - hy, cy + hy
 
     def in_tote(self, x: float, y: float, margin: float = 0.0) -> bool:
@@ -75,11 +83,10 @@ class Stage:
 
 
 def build_stage(client: int, scene: Scene, catalogue: Catalogue) -> Stage:
-    box_xy = scene.box_xy or layout.BOX_CENTER
-    fixtures = build_fixtures(client, box_xy)
+    tote_xy = box_xy(scene)
+    fixtures = build_fixtures(client, tote_xy, scene.box_slots)
     for body in fixtures:
         p.changeDynamics(body, -1, lateralFriction=0.8, physicsClientId=client)
-    # build_fixtures' box slots are the layout's: a scene's box xy moves the tote itself
     where = placements(scene, catalogue)
     items = {i.id: catalogue[i.cls] for i in scene.items}
     bodies = {}
@@ -87,10 +94,10 @@ def build_stage(client: int, scene: Scene, catalogue: Catalogue) -> Stage:
         if item.pose is not None:
             position, orientation = item.pose[:3], item.pose[3:]
         else:
-            (x, y, z), yaw = where[item.id] or ((0.0, 3.0, 0.2), 0.0)
+            (x, y, z), yaw = where[item.id] or (PARKED, 0.0)
             position, orientation = (x, y, z + DROP), p.getQuaternionFromEuler((0, 0, yaw))
         bodies[item.id] = create_item(client, items[item.id], position, orientation)
-    return Stage(client, fixtures, bodies, items, scene.box_slots, tuple(box_xy))
+    return Stage(client, fixtures, bodies, items, scene.box_slots, tote_xy)
 
 
 def _support_below(stage: Stage, obj: str, held: str | None) -> str:
@@ -110,21 +117,15 @@ def _support_below(stage: Stage, obj: str, held: str | None) -> str:
 
 
 def _nearest_slot(stage: Stage, x: float, y: float) -> int:
-    slot = layout.slot_at(x - _shift(stage)[0], y - _shift(stage)[1], stage.box_slots)
+    slot = layout.slot_at(x, y, stage.box_slots, stage.box_xy)
     if slot is not None:
         return slot
     centres = slot_centres(stage)
     return 1 + int(np.argmin([np.hypot(x - cx, y - cy) for cx, cy in centres]))
 
 
-def _shift(stage: Stage) -> tuple[float, float]:
-    """How far the scene moved the tote from the layout's place."""
-    return (stage.box_xy[0] - layout.BOX_CENTER[0], stage.box_xy[1] - layout.BOX_CENTER[1])
-
-
 def slot_centres(stage: Stage) -> list[tuple[float, float]]:
-    dx, dy = _shift(stage)
-    return [(x + dx, y + dy) for x, y in layout.slot_centers(stage.box_slots)]
+    return layout.slot_centers(stage.box_slots, stage.box_xy)
 
 
 def derive_graph(stage: Stage, held: str | None) -> SceneGraph:

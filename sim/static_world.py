@@ -16,79 +16,22 @@ import pybullet as p
 from lesample.core.catalogue import Catalogue, default_catalogue
 from lesample.domains.grocery import Action
 from lesample.core.scene import Scene
-from lesample.loop.world import Observation
-from lesample.sim import layout
-from lesample.sim.bodies import create_box_body, create_item
+from lesample.loop.world import Observation, simulator
+from lesample.sim.bodies import create_item
+from lesample.sim.fixtures import PARKED, box_xy, build_fixtures, placements
 from lesample.sim.symbolic import SymbolicWorld
 
-TABLE_RGBA = (0.55, 0.42, 0.30, 1.0)
-TOTE_RGBA = (0.20, 0.45, 0.30, 1.0)
-PARKED = (0.0, 3.0, 0.2)  # where an item in the hand waits, out of the head camera's view
-
-
-def build_fixtures(client: int, box_xy=layout.BOX_CENTER) -> list[int]:
-    """The table and the open tote (floor and four walls) on it."""
-    tx, ty = layout.TABLE_CENTER
-    sx, sy = layout.TABLE_SIZE
-    t = layout.TABLE_THICKNESS
-    ids = [create_box_body(client, (sx / 2, sy / 2, t / 2), (tx, ty, layout.TABLE_TOP_Z - t / 2),
-                           TABLE_RGBA)]
-    cx, cy, z0 = layout.table_to_world(tuple(box_xy))
-    bx, by, bz = layout.BOX_OUTER
-    w = layout.BOX_WALL
-    panels = [((bx / 2, by / 2, w / 2), (cx, cy, z0 + w / 2)),
-              ((w / 2, by / 2, bz / 2), (cx - bx / 2 + w / 2, cy, z0 + bz / 2)),
-              ((w / 2, by / 2, bz / 2), (cx + bx / 2 - w / 2, cy, z0 + bz / 2)),
-              ((bx / 2, w / 2, bz / 2), (cx, cy - by / 2 + w / 2, z0 + bz / 2)),
-              ((bx / 2, w / 2, bz / 2), (cx, cy + by / 2 - w / 2, z0 + bz / 2))]
-    ids += [create_box_body(client, half, pos, TOTE_RGBA) for half, pos in panels]
-    return ids
-
-
-def placements(scene: Scene, catalogue: Catalogue) -> dict[str, tuple[tuple, float] | None]:
-    """Each item's centre and yaw from the scene graph; None for an item in the hand."""
-    graph, out = scene.graph, {}
-    slots = layout.slot_centers(scene.box_slots)
-
-    def place(obj: str):
-        if obj in out:
-            return out[obj]
-        item, height = scene.item(obj), catalogue[scene.item(obj).cls].size[2]
-        support = graph.support[obj]
-        if support == "hand":
-            out[obj] = None
-        elif item.pose is not None:  # a state written by the physical simulator
-            out[obj] = (tuple(item.pose[:3]), _yaw(item.pose[3:7]))
-        elif support == "table":
-            x, y, z = layout.table_to_world(item.xy or (0.0, 0.0))
-            out[obj] = ((x, y, z + height / 2), item.yaw)
-        elif support == "box":
-            x, y = slots[graph.slot[obj] - 1]
-            out[obj] = ((x, y, layout.box_floor_z() + height / 2), 0.0)
-        else:
-            below = place(support)
-            (x, y, z), yaw = below if below else ((*PARKED[:2], PARKED[2]), 0.0)
-            top = z + catalogue[scene.item(support).cls].size[2] / 2
-            out[obj] = ((x, y, top + height / 2), yaw)
-        return out[obj]
-
-    for item in scene.items:
-        place(item.id)
-    return out
-
-
-def _yaw(quat) -> float:
-    return p.getEulerFromQuaternion(list(quat))[2] if len(quat) == 4 else 0.0
+__all__ = ["StaticWorld", "build_fixtures", "camera_world"]  # build_fixtures: sim.fixtures'
 
 
 def camera_world(scene: Scene, catalogue: Catalogue | None = None):
     """A world the head camera can look at: the physical simulator when it is installed,
     else this static one."""
     try:
-        from lesample.sim.pybullet_world import PybulletWorld
-    except ImportError:
+        physical = simulator("pybullet")
+    except ImportError:  # OMPL missing: the physical world cannot be built
         return StaticWorld(scene, catalogue)
-    return PybulletWorld(scene, catalogue)
+    return physical(scene, catalogue)
 
 
 class StaticWorld:
@@ -100,7 +43,7 @@ class StaticWorld:
         self.catalogue = catalogue or default_catalogue()
         self.symbolic = SymbolicWorld(scene, self.catalogue)
         self.client = p.connect(p.DIRECT)
-        build_fixtures(self.client, scene.box_xy or layout.BOX_CENTER)
+        build_fixtures(self.client, box_xy(scene), scene.box_slots)
         self.bodies = {i.id: create_item(self.client, self.catalogue[i.cls], PARKED)
                        for i in scene.items}
         self._pose()

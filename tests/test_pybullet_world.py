@@ -7,14 +7,22 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 
+from dataclasses import replace
+
+from lesample import errors
 from lesample.domains.grocery import Action
+from lesample.errors import FormatError, NoDisplay
 from lesample.loop.runner import EpisodeConfig, run_episode
 from lesample.core.scene import Scene, SceneItem, load_scene
 from lesample.core.scenegraph import BOX, HAND, TABLE
+from lesample.sim import layout, stance
+from lesample.sim.bodies import create_box_body
 from lesample.sim.pybullet_world import PybulletWorld
+from lesample.sim.scene_layout import generate, physical_layout
+from lesample.sim.stage import slot_centres
 
 SPOT = (-0.09, -0.45)  # table frame: beside the tote on the robot's right, in reach
-FAR = (0.22, -0.66)  # the table's far corner: beyond Digit's 0.73 m arm
+FAR = (0.15, -0.60)  # near the table's far corner: beyond reach from the home stance
 
 
 def _scene(*items: SceneItem) -> Scene:
@@ -102,14 +110,86 @@ def test_a_stack_is_taken_apart_and_packed():
         world.close()
 
 
-def test_unreachable_object_is_a_failed_action_not_an_exception():
+def test_an_item_beyond_reach_is_picked_after_a_stance_change():
+    """Out of both arms' reach from home (a failed pick there), so the robot walks."""
     world = PybulletWorld(_scene(SceneItem("a", "sugar_box", TABLE, xy=FAR)))
     try:
+        arm = world.robot.arms["right"]
+        contact = world.stage.pose("a")[0] + [0, 0, 0.03]
+        assert next(world.hands.configurations(arm, contact), None) is None  # not from home
         obs = _act(world, "(pick a)")
-        assert not obs.success and obs.failure.startswith("cannot pick a")
-        assert obs.graph.support["a"] == TABLE and obs.picked_class is None
+        assert obs.success, obs.failure
+        assert world.hands.walks == 1 and world.hands.stance != stance.HOME
+        assert obs.robot_time > stance.walk_time(stance.HOME, world.hands.stance,
+                                                 world.stage.table_top)
+        obs = _act(world, "(pack-heavy a slot1)")  # back within reach of the tote
+        assert obs.success, obs.failure
+        assert world.judge() == []
     finally:
         world.close()
+
+
+def test_failed_action_is_an_observation_not_an_exception():
+    world = PybulletWorld(_scene(SceneItem("a", "sugar_box", TABLE, xy=SPOT)))
+    try:
+        obs = _act(world, "(pack-heavy a slot1)")  # the hand is empty
+        assert not obs.success and obs.failure and obs.graph.support["a"] == TABLE
+    finally:
+        world.close()
+
+
+def test_off_table_scene_is_rejected_naming_the_item():
+    with pytest.raises(FormatError, match=r"item o5 at xy \[0.90, -0.55\] is off the table"):
+        PybulletWorld(_scene(SceneItem("o1", "sugar_box", TABLE, xy=SPOT),
+                             SceneItem("o5", "pudding_box", TABLE, xy=(0.9, -0.55))))
+    with pytest.raises(FormatError, match="item o1 .* inside it"):
+        PybulletWorld(_scene(SceneItem("o1", "sugar_box", TABLE, xy=(0.0, 0.1))))
+
+
+def test_a_place_into_a_blocked_slot_succeeds_in_another():
+    """Slot 1 holds an obstacle the world's scene graph does not know (a fallen lid): no
+    pose of slot 1 is free, so the item goes to the nearest free slot, and says so."""
+    world = PybulletWorld(_scene(SceneItem("a", "sugar_box", TABLE, xy=SPOT)))
+    try:
+        x, y = slot_centres(world.stage)[0]
+        create_box_body(world.client, (0.08, 0.12, 0.05), (x, y, 0.86), (1, 1, 1, 1))
+        assert _act(world, "(pick a)").success
+        obs = _act(world, "(pack-heavy a slot1)")
+        assert obs.success, obs.failure
+        assert obs.graph.support["a"] == BOX and obs.graph.slot["a"] != 1
+    finally:
+        world.close()
+
+
+def test_nine_slot_tote_takes_nine_heavy_items():
+    """The authors' 3 x 3 box (AUTHORS.md): every cell holds the largest item, the cracker
+    box (FACTS.md), and a 9-slot tote is packed with 9 heavy items, physically."""
+    heavy = ["cracker_box", "master_chef_can", "sugar_box", "mustard_bottle"] * 3
+    scene = generate("nine", n_items=9, n_heavy=9, slots=9, stacks=0, seed=3)
+    scene = replace(scene, items=tuple(replace(i, cls=heavy[k]) for k, i in enumerate(scene.items)))
+    scene = physical_layout(scene, seed=3)
+    cell = layout.tote(9).cell
+    assert (layout.tote(9).rows, layout.tote(9).cols) == (3, 3)
+    assert min(cell) >= 0.158 + 0.03 and max(cell) >= 0.210 + 0.03
+    world = PybulletWorld(scene, seed=0)
+    try:
+        for k, item in enumerate(scene.items, 1):
+            obs = _act(world, f"(pick {item.id})")
+            assert obs.success, obs.failure
+            obs = _act(world, f"(pack-heavy {item.id} slot{k})")
+            assert obs.success, obs.failure
+        assert sorted(world.graph.slot.values()) == list(range(1, 10))
+        assert world.judge() == []
+    finally:
+        world.close()
+
+
+def test_gui_without_a_display_is_a_one_line_error(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(NoDisplay, match="--gui needs a display"):
+        PybulletWorld(_scene(SceneItem("a", "sugar_box", TABLE, xy=SPOT)), gui=True)
+    assert NoDisplay.exit_code == errors.NO_DISPLAY and errors.NO_DISPLAY in errors.EXIT_CODES
 
 
 def test_preconditions_are_checked_with_the_true_weights():
