@@ -244,33 +244,47 @@ class Hands:
 
     def from_a_stance(self, point, attempt, carrying: digit.Arm | None = None):
         """``attempt()`` (a plan, or the reason there is none) from the current stance, else
-        from the others of ``stance_order``; a plan found elsewhere walks there first (the
-        carrying arm brought home before the walk). Returns the plan or every reason."""
-        origin, reasons, to_home = self.stance, [], None
+        from the others of ``stance_order``; a plan found elsewhere walks there first. The
+        carrying arm keeps its joints on the walk where that is collision-free at the new
+        stance, else it is brought home first. Returns the plan or every reason."""
+        origin, reasons = self.stance, []
         for where in self.stance_order(point):
+            saved, carry = dict(self.q), None
             if where != origin:
-                if carrying is not None and to_home is None:
-                    to_home = self._carry_home(carrying)
-                    if to_home is None:
-                        reasons.append("the held item cannot be carried home to walk")
-                        break
-                saved = dict(self.q)
-                if carrying is not None:
-                    self.q[carrying.side] = carrying.home()
-                self.stand(where)
+                carry = self._carry(carrying, where, origin)
+                if carry is None:
+                    self.q = saved
+                    self.stand(origin)
+                    reasons.append(f"{_label(where)}: the held item cannot be carried there")
+                    continue
             found = attempt()
             if where != origin:
                 self.q = saved
                 self.stand(origin)
             if not isinstance(found, str):
                 if where != origin:
-                    if carrying is not None and len(to_home) > 1:
-                        self.follow(carrying, to_home)
+                    if carry:
+                        self.follow(carrying, carry)
                     self.walk(where)
                 return found
             reasons.append(f"{_label(where)}: {found}")
         return reasons[0] + (f" (and {len(reasons) - 1} other stances)" if len(reasons) > 1
                              else "")
+
+    def _carry(self, arm: digit.Arm | None, where: stances.Stance, origin: stances.Stance):
+        """Stand at ``where`` for planning, the carrying ``arm`` as it will arrive: [] when
+        its joints are collision-free there as they are, the path home (taken before the
+        walk) when home is, None when neither."""
+        self.stand(where)
+        if arm is None or self.checker(arm).valid(self.q[arm.side]):
+            return []
+        self.stand(origin)
+        path = self._carry_home(arm)
+        if path is None:
+            return None
+        self.q[arm.side] = arm.home()
+        self.stand(where)
+        return path if self.checker(arm).valid(arm.home()) else None
 
     def _carry_home(self, arm: digit.Arm):
         """A path that brings ``arm`` (and what it holds) home, [q] when it is there; None

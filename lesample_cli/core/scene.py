@@ -33,7 +33,7 @@ from lesample.core.scenegraph import BOX, TABLE, SceneGraph
 
 FORMAT = "lesample-scene"
 VERSION = 1
-SHIPPED = ("s1", "s2", "s3", "s4", "s5")
+SHIPPED = ("s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10")
 
 
 @dataclass(frozen=True)

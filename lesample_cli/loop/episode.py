@@ -75,6 +75,17 @@ def _visible(graph: SceneGraph, known: set[str]) -> SceneGraph:
                       graph.box_slots)
 
 
+def _elsewhere(action, obs: Observation) -> bool:
+    """Whether a successful place put the object somewhere other than the action said
+    (the physical world's answer to a blocked slot or top)."""
+    if obs.graph is None or action.name not in ("pack-heavy", "pack-light"):
+        return False
+    obj, where = action.args
+    if action.name == "pack-light":
+        return obs.graph.support.get(obj) != where
+    return f"slot{obs.graph.slot.get(obj)}" != where
+
+
 class Episode:
     def __init__(self, world: Executor, detector: Detector, method: Method,
                  catalogue: Catalogue, perception: PerceptionSettings, timeout: float = 900.0,
@@ -84,6 +95,8 @@ class Episode:
         self.max_failures = max_failures  # failed actions in a row before giving up
         self._failures_in_row = 0
         self._last_failure = ""
+        self._failed: set[tuple[str, str, str]] = set()  # (action, failure, world's graph)
+        self._repeated = False
         self.emit: Event = on_event or (lambda kind, data: None)
         self.result = EpisodeResult()
         self._looks = 0
@@ -118,6 +131,8 @@ class Episode:
             return "timeout"
         if self._failures_in_row >= self.max_failures:
             return f"stuck: {self._failures_in_row} actions failed in a row ({self._last_failure})"
+        if self._repeated:
+            return f"stuck: the same action failed the same way twice ({self._last_failure})"
         return None
 
     def _observe(self, belief: Belief, obs: Observation) -> Belief:
@@ -160,6 +175,8 @@ class Episode:
         r.wall_time = time.perf_counter() - start
         r.arrangement_errors = self.world.judge()
         r.success = not r.arrangement_errors
+        if r.arrangement_errors and r.stop_reason == "goal reached in the belief":
+            r.stop_reason += "; physical check failed: " + "; ".join(r.arrangement_errors)
         true_scene = self.world.scene()
         r.items_packed = sum(1 for o in true_scene.items if true_scene.graph.is_packed(o.id))
         r.items_total = max(r.items_total, len(true_scene.items))
@@ -177,6 +194,9 @@ class Episode:
             self._failures_in_row = 0 if obs.success else self._failures_in_row + 1
             if not obs.success:
                 self._last_failure = f"{action}: {obs.failure}"
+                key = (str(action), str(obs.failure), repr(obs.graph))
+                self._repeated = key in self._failed  # nothing changed: it would fail again
+                self._failed.add(key)
                 r.failed_actions += 1
                 step["failure"] = obs.failure
                 r.trace.append(step)
@@ -194,6 +214,8 @@ class Episode:
             if not valid:
                 r.mistakes += 1
                 break
+            if _elsewhere(action, obs):
+                break  # the world placed it elsewhere (a blocked slot): replan from there
             if decision.commit is not None and k + 1 >= decision.commit:
                 break
             if self._elapsed() >= self.timeout:
