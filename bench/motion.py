@@ -1,9 +1,10 @@
-"""BiRRT (OMPL RRTConnect) planning time per arm motion in the packing scene, with pybullet
+"""BiRRT (OMPL RRTConnect) planning time per arm motion in the packing scenes, with pybullet
 collision checking: the motions a pick and a place need (home to above an item, above an
-item to above a box slot with the item held, back home), for both arms. Target: median
-under 20 ms.
+item to above a box slot, back home), for both arms, from the home stance, over the
+scenes given; the distribution per scene size (8-item s1 ... s5, 20-item s6 ... s10).
+Target: median under 20 ms at 20 items.
 
-Run:  python bench/motion.py [--scene s1] [--seed 0]
+Run:  python bench/motion.py [--scenes s1,s2,...] [--seed 0]
 """
 
 from __future__ import annotations
@@ -26,7 +27,9 @@ def goals(world: PybulletWorld, arm) -> list[np.ndarray]:
     for obj in world.bodies:
         position, _ = world.stage.pose(obj)
         points.append([position[0], position[1], world.stage.aabb(obj)[1][2]])
-    points += [[x, y, layout.box_floor_z() + 0.06] for x, y in layout.slot_centers(4)]
+    stage = world.stage
+    points += [[x, y, layout.box_floor_z() + 0.06]
+               for x, y in layout.slot_centers(stage.box_slots, stage.box_xy)]
     out = []
     for point in points:
         found = next(world.hands.configurations(arm, point), None)
@@ -36,12 +39,8 @@ def goals(world: PybulletWorld, arm) -> list[np.ndarray]:
     return out
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scene", default="s1")
-    parser.add_argument("--seed", type=int, default=0)
-    args = parser.parse_args()
-    world = PybulletWorld(load_scene(args.scene), seed=args.seed)
+def motion_times(scene: str, seed: int) -> tuple[list[float], int]:
+    world = PybulletWorld(load_scene(scene), seed=seed)
     times, failed = [], 0
     try:
         for arm in world.robot.arms.values():
@@ -56,10 +55,28 @@ def main() -> None:
             world.hands.restore(arm)
     finally:
         world.close()
-    ms = sorted(1000 * t for t in times)
-    print(f"BiRRT motions: {len(ms)} ({failed} without a path), scene {args.scene}")
-    print(f"  median {statistics.median(ms):.1f} ms, p90 {ms[int(0.9 * (len(ms) - 1))]:.1f} ms, "
-          f"max {ms[-1]:.1f} ms (target: median < 20 ms)")
+    return times, failed
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenes", default="s1,s2,s3,s4,s5,s6,s7,s8,s9,s10")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    by_size: dict[int, list[float]] = {}
+    for scene in args.scenes.split(","):
+        times, failed = motion_times(scene, args.seed)
+        ms = sorted(1000 * t for t in times)
+        by_size.setdefault(len(load_scene(scene).items), []).extend(ms)
+        print(f"{scene}: {len(ms)} motions ({failed} without a path), median "
+              f"{statistics.median(ms):.1f} ms, p90 {ms[int(0.9 * (len(ms) - 1))]:.1f} ms, "
+              f"max {ms[-1]:.1f} ms")
+    for size, ms in sorted(by_size.items()):
+        ms.sort()
+        q = [ms[int(f * (len(ms) - 1))] for f in (0.1, 0.25, 0.5, 0.75, 0.9)]
+        print(f"{size} items: {len(ms)} motions; p10 {q[0]:.1f}, p25 {q[1]:.1f}, median "
+              f"{q[2]:.1f}, p75 {q[3]:.1f}, p90 {q[4]:.1f}, max {ms[-1]:.1f} ms "
+              f"(target: median <= 20 ms at 20 items)")
 
 
 if __name__ == "__main__":

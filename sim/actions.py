@@ -24,7 +24,7 @@ from lesample.sim import digit, stance as stances
 from lesample.sim.motion import CollisionChecker, Held, birrt, time_parameterize
 from lesample.sim.stage import DT, Stage
 
-APPROACH_CONE = math.radians(50)  # widest forearm tilt from vertical we accept
+APPROACH_CONE = stances.APPROACH_CONE  # widest forearm tilt from vertical we accept
 SWIVELS = 24  # swivel angles tried per contact point
 LIFT = 0.10  # m: pre-grasp and pre-place poses stand this high above the contact
 HOVER = 0.016  # m: a placed item is released this far above its surface: the held item's
@@ -42,7 +42,6 @@ GRIP_FORCE = 1000.0  # N: the suction constraint's strength
 # hand would pass 3 m/s and fling what it holds.
 SPEED_SCALE = 0.5
 STANCE_TRIES = 4  # other stances tried when the current one reaches nothing
-ARM_SPAN = 0.62  # m: horizontally, the most a shoulder reaches at the table top (sim/digit.py)
 MAX_JUMP = 0.35  # rad: the most one joint may turn between points 2 cm apart on a vertical move
 
 
@@ -223,18 +222,11 @@ class Hands:
 
     # ---- stances ------------------------------------------------------------------------
     def stance_order(self, point) -> list[stances.Stance]:
-        """The current stance, then up to STANCE_TRIES others whose nearer shoulder stands
-        within ARM_SPAN of ``point`` (horizontally), the shortest walk first."""
+        """The current stance, then up to STANCE_TRIES others from which an arm reaches
+        ``point`` (kinematically), the shortest walk first."""
         table = self.stage.table_top
-
-        def span(s: stances.Stance) -> float:
-            c, d = math.cos(s.yaw), math.sin(s.yaw)
-            return min(math.hypot(s.x + c * sx - d * sy - point[0], s.y + d * sx + c * sy - point[1])
-                       for sx, sy in ((digit.SHOULDER[0], digit.SHOULDER[1]),
-                                      (digit.SHOULDER[0], -digit.SHOULDER[1])))
-
-        others = [s for s in self.stances if s != self.stance and span(s) <= ARM_SPAN]
-        others.sort(key=lambda s: (stances.walk_length(self.stance, s, table), span(s)))
+        others = [s for s in self.stances if s != self.stance and stances.reaches(s, point)]
+        others.sort(key=lambda s: stances.walk_length(self.stance, s, table))
         return [self.stance] + others[:STANCE_TRIES]
 
     def stand(self, where: stances.Stance) -> None:
@@ -323,7 +315,7 @@ class Hands:
     def place(self, spots, surface: int, point=None) -> Outcome:
         """Lower the held item onto the first feasible of ``spots`` (x, y, bottom z, yaw) on
         body ``surface``, release it, retreat and go home; from the current stance, or else
-        from the first other stance (around ``point``, the first spot's) that reaches one."""
+        from the first other stance that reaches ``point`` (the first spot's contact)."""
         start = (self.robot_time, self.compute_time)
         grip = self.grip
         if grip is None:
@@ -348,7 +340,9 @@ class Hands:
             self.restore(arm)
             return found
 
-        point = spots[0][:2] if point is None else point
+        if point is None:
+            x, y, bottom, _ = spots[0]
+            point = (x, y, bottom + held.height + HOVER)
         found = self.from_a_stance(point, attempt, carrying=arm)
         if isinstance(found, str):
             return self._done(start, f"cannot place {grip.obj}: {found}")

@@ -21,12 +21,10 @@ from lesample.core.catalogue import Catalogue, ItemClass, default_catalogue
 from lesample.core.scene import Scene, SceneItem
 from lesample.core.scenegraph import TABLE
 from lesample.errors import FormatError
-from lesample.sim import digit, layout, stance
+from lesample.sim import layout, stance
 
 GAP = 0.03  # m between two stacks' footprints on the table (room for the cup's approach)
 TOTE_GAP = 0.03  # m between a table item and the tote's outer wall
-APPROACH_CONE = math.radians(50)  # as sim/actions.py: the forearm within this of vertical
-SWIVELS = np.linspace(-math.pi, math.pi, 24, endpoint=False)
 VIEW_MARGIN = 12  # pixels: a footprint corner keeps this far inside the head camera's image
 
 
@@ -38,26 +36,10 @@ def footprint(item: ItemClass, yaw: float) -> tuple[float, float]:
     return (c * sx + s * sy) / 2, (s * sx + c * sy) / 2
 
 
-def _arms_at(where: stance.Stance) -> list[digit.Arm]:
-    c, s = math.cos(where.yaw), math.sin(where.yaw)
-    out = []
-    for side, sign in (("left", 1.0), ("right", -1.0)):
-        lx, ly, lz = digit.SHOULDER[0], sign * digit.SHOULDER[1], layout.PELVIS_HEIGHT + digit.SHOULDER[2]
-        shoulder = np.array([where.x + c * lx - s * ly, where.y + s * lx + c * ly, lz])
-        out.append(digit.Arm(side, -1, shoulder, where.yaw))
-    return out
-
-
 def reachable(point, n_slots: int) -> bool:
     """Whether some stance's arm puts its cup on ``point`` (world) from above, within the
     approach cone, inside the joint limits (kinematics only: no collision check)."""
-    for where in stance.stances(layout.table(n_slots)):
-        for arm in _arms_at(where):
-            for d in digit.approach_directions(arm, point, SWIVELS):
-                if math.acos(max(-1.0, min(1.0, -d[2]))) <= APPROACH_CONE and \
-                        digit.ik_solutions(arm, point, d):
-                    return True
-    return False
+    return any(stance.reaches(where, point) for where in stance.stances(layout.table(n_slots)))
 
 
 def _stack_height(scene: Scene, base: str, catalogue: Catalogue) -> float:

@@ -13,7 +13,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from lesample.sim import layout
+import numpy as np
+
+from lesample.sim import digit, layout
 
 STANDOFF = layout.TABLE_NEAR  # m from a table edge to the pelvis: the home stance's 0.12 m
 STEP = 0.20  # m between stances along a side
@@ -21,6 +23,8 @@ WALK_SPEED = 0.5  # m/s: a careful indoor pace (ours; Digit walks faster)
 TURN_SPEED = 1.0  # rad/s turning on the spot (ours)
 SETTLE = 0.5  # s to come to a standstill after a move (ours)
 AROUND = 0.35  # m: the path round a table end keeps this far beyond it
+APPROACH_CONE = math.radians(50)  # the widest forearm tilt from vertical the arms accept (no wrist)
+SWIVELS = np.linspace(-math.pi, math.pi, 24, endpoint=False)
 
 
 @dataclass(frozen=True)
@@ -64,3 +68,26 @@ def walk_time(a: Stance, b: Stance, table: layout.Table) -> float:
         return 0.0
     turn = abs((b.yaw - a.yaw + math.pi) % (2 * math.pi) - math.pi)
     return walk_length(a, b, table) / WALK_SPEED + turn / TURN_SPEED + SETTLE
+
+
+def arms_at(where: Stance) -> list[digit.Arm]:
+    """Both arms as they stand at ``where`` (shoulders placed, no pybullet bodies)."""
+    c, s = math.cos(where.yaw), math.sin(where.yaw)
+    out = []
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        lx, ly = digit.SHOULDER[0], sign * digit.SHOULDER[1]
+        shoulder = np.array([where.x + c * lx - s * ly, where.y + s * lx + c * ly,
+                             layout.PELVIS_HEIGHT + digit.SHOULDER[2]])
+        out.append(digit.Arm(side, -1, shoulder, where.yaw))
+    return out
+
+
+def reaches(where: Stance, point) -> bool:
+    """Whether an arm at ``where`` puts its cup on ``point`` from above, within the
+    approach cone and the joint limits (kinematics only: no collision check)."""
+    for arm in arms_at(where):
+        for d in digit.approach_directions(arm, point, SWIVELS):
+            if math.acos(max(-1.0, min(1.0, -d[2]))) <= APPROACH_CONE and \
+                    digit.ik_solutions(arm, point, d):
+                return True
+    return False

@@ -70,9 +70,9 @@ def test_ffreplan_determinises_to_a_solvable_hypothesis(catalogue):
     assert decision.actions and planner.calls == 1
 
 
-def test_a_robot_that_keeps_failing_ends_the_episode(catalogue):
-    """A world whose every place fails: the episode stops after max_failures in a row
-    instead of spinning until the timeout."""
+def _failing_episode(catalogue, failure, judged=None):
+    """An episode in a world whose every place fails with ``failure(n)``, the n-th time; its
+    judge says ``judged`` when given."""
     import numpy as np
 
     from lesample.loop.episode import Episode, PerceptionSettings
@@ -83,17 +83,43 @@ def test_a_robot_that_keeps_failing_ends_the_episode(catalogue):
     from lesample.sim.synthetic import SyntheticDetector
 
     class DroppingWorld(SymbolicWorld):
+        places = 0
+
         def execute(self, action):
-            if action.is_pick:
+            if action.is_pick or failure is None:
                 return super().execute(action)
-            return Observation(str(action), False, failure="the place sampler found nothing",
+            self.places += 1
+            return Observation(str(action), False, failure=failure(self.places),
                                graph=self.graph)
 
-    scene = load_scene("s1")
+        def judge(self):
+            return judged if judged is not None else super().judge()
+
     planner = TaskPlanner(catalogue=catalogue)
-    episode = Episode(DroppingWorld(scene), SyntheticDetector(catalogue),
+    episode = Episode(DroppingWorld(load_scene("s1")), SyntheticDetector(catalogue),
                       method("lesample")(MethodContext(planner, catalogue, np.random.default_rng(0))),
                       catalogue, PerceptionSettings(0.1, "smooth", 0, 4), max_failures=3)
-    result = episode.run(lambda: planner.calls)
+    return episode.run(lambda: planner.calls)
+
+
+def test_a_robot_that_keeps_failing_ends_the_episode(catalogue):
+    """Every place fails, differently each time: the episode stops after max_failures in a
+    row instead of spinning until the timeout."""
+    result = _failing_episode(catalogue, lambda n: f"the place sampler found nothing ({n})")
     assert result.stop_reason.startswith("stuck: 3 actions failed in a row")
     assert result.failed_actions == 3 and not result.success and not result.timed_out
+
+
+def test_an_identical_failure_is_not_retried(catalogue):
+    """The same action failing the same way on an unchanged world would fail again: the
+    episode ends at the second such failure, not the fifth."""
+    result = _failing_episode(catalogue, lambda n: "the place sampler found nothing")
+    assert result.stop_reason.startswith("stuck: the same action failed the same way twice")
+    assert result.failed_actions == 2 and not result.success
+
+
+def test_a_belief_goal_that_fails_the_physical_check_says_so(catalogue):
+    result = _failing_episode(catalogue, None, judged=["o5 fell off the table"])
+    assert result.stop_reason == ("goal reached in the belief; physical check failed: "
+                                  "o5 fell off the table")
+    assert not result.success and result.arrangement_errors == ["o5 fell off the table"]

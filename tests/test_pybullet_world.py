@@ -13,12 +13,13 @@ from lesample import errors
 from lesample.domains.grocery import Action
 from lesample.errors import FormatError, NoDisplay
 from lesample.loop.runner import EpisodeConfig, run_episode
-from lesample.core.scene import Scene, SceneItem, load_scene
+from lesample.core.scene import LARGE, Scene, SceneItem, load_scene
+from lesample.loop.planning import PlannerOptions
 from lesample.core.scenegraph import BOX, HAND, TABLE
 from lesample.sim import layout, stance
 from lesample.sim.bodies import create_box_body
 from lesample.sim.pybullet_world import PybulletWorld
-from lesample.sim.scene_layout import generate, physical_layout
+from lesample.sim.scene_layout import check_layout, generate, physical_layout
 from lesample.sim.stage import slot_centres
 
 SPOT = (-0.09, -0.45)  # table frame: beside the tote on the robot's right, in reach
@@ -235,6 +236,27 @@ def test_video_and_snapshot_are_written(tmp_path):
     assert not np.array_equal(frames[0], frames[-1])  # the arm moved
     image = imageio.imread(str(snap))
     assert image.shape[:2] == (480, 480) and image.std() > 1
+
+
+@pytest.mark.parametrize("name", LARGE)
+def test_large_scenes_are_the_authors_size_on_the_table_within_reach(name, catalogue):
+    scene = load_scene(name)
+    check_layout(scene, catalogue)  # raises, naming the item, if one stands where it cannot
+    heavy = [i for i in scene.items if catalogue.is_heavy(i.cls)]
+    assert len(scene.items) == 20 and len(heavy) == 9 and scene.box_slots == 9
+
+
+@pytest.mark.slow
+def test_a_20_item_episode_packs_every_item_physically():
+    """s6 (20 items, 9 heavy, a 3 x 3 box), perceived by the trained detector, packed by
+    LESAMPLE with the authors' lazy greedy FF search."""
+    record = run_episode(EpisodeConfig(
+        scene="s6", entropy=0.4, seed=1, sim="pybullet", perception="detector",
+        planner=PlannerOptions(search="lazy_greedy([ff()], preferred=[ff()])", inprocess=True,
+                               time_limit=60.0)))
+    result = record["result"]
+    assert result["success"], (result["stop_reason"], result["arrangement_errors"])
+    assert result["items_packed"] == 20 and result["arrangement_errors"] == []
 
 
 @pytest.mark.slow

@@ -21,7 +21,8 @@ from lesample.registry import choices_help
 EXIT_CODES_EPILOG = ("Exit codes: 0 ok; 10 unsolvable; 11 no plan; 12 validation failed; "
                      "13 action failed; 14 goal not reached; 20 time limit; 21 memory limit; "
                      "30 file error; 31 format error; 32 PDDL error; 40 planner not found; "
-                     "41 planner error; 42 missing optional package; 130 interrupted.")
+                     "41 planner error; 42 missing optional package; 43 no display for --gui; "
+                     "130 interrupted.")
 
 
 def entropy_option(required: bool = True):

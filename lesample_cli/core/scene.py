@@ -33,7 +33,8 @@ from lesample.core.scenegraph import BOX, TABLE, SceneGraph
 
 FORMAT = "lesample-scene"
 VERSION = 1
-SHIPPED = ("s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10")
+SHIPPED = ("s1", "s2", "s3", "s4", "s5")  # the paper's size: 8 items, a 4-slot box
+LARGE = ("s6", "s7", "s8", "s9", "s10")  # the authors' experiment size: 20 items, 3 x 3 box
 
 
 @dataclass(frozen=True)
@@ -73,7 +74,7 @@ def resolve(scene: str) -> str:
     """A path, or the name of a shipped scene (``s1`` or ``s1.yaml``)."""
     if scene != "-" and not os.path.exists(scene):
         stem = scene[:-5] if scene.endswith(".yaml") else scene
-        if stem in SHIPPED:
+        if stem in SHIPPED + LARGE:
             return str(problems.path(f"{stem}.yaml"))
     return scene
 
