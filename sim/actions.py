@@ -78,9 +78,12 @@ class Hands:
         self.walks = 0  # base moves made
 
     # ---- moving the real (simulated) arm -------------------------------------------
-    def _hold(self) -> None:
+    def _hold(self, moving: digit.Arm | None = None) -> None:
+        """Both arms at their joints (only ``moving`` when given: the other stands still),
+        the held item at its pose under the cup."""
         for side, arm in self.robot.arms.items():
-            digit.set_joints(self.client, arm, self.q[side])
+            if moving is None or arm is moving:
+                digit.set_joints(self.client, arm, self.q[side])
         if self.grip is not None:
             orn = digit.cup_pose(self.client, self.grip.arm)[1]
             child = p.multiplyTransforms([0, 0, 0], p.invertTransform([0, 0, 0], orn)[1],
@@ -97,19 +100,20 @@ class Hands:
             p.resetBaseVelocity(self.grip.held.body, [0, 0, 0], [0, 0, 0],
                                 physicsClientId=self.client)
 
-    def _tick(self) -> None:
-        self._hold()
+    def _tick(self, moving: digit.Arm | None = None) -> None:
+        self._hold(moving)
         if self.on_step is not None:
             self.on_step()
 
     def follow(self, arm: digit.Arm, waypoints) -> None:
         """Drive ``arm`` along ``waypoints`` at the joint speed limits, stepping physics."""
         traj = time_parameterize(waypoints, SPEED_SCALE)
+        self._hold()
         t = 0.0
         while t < traj.duration:
             t = min(t + DT, traj.duration)
             self.q[arm.side] = traj.at(t)
-            self._tick()
+            self._tick(arm)
             p.stepSimulation(physicsClientId=self.client)
         self.robot_time += traj.duration
 
