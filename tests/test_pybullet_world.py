@@ -3,6 +3,10 @@ item class, a stack taken apart, failures as observations, video, resuming, a fu
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import imageio.v2 as imageio
 import numpy as np
 import pytest
@@ -266,3 +270,23 @@ def test_full_episode_packs_every_item_physically():
     assert result["success"], result["arrangement_errors"]
     assert result["items_packed"] == 8 and result["arrangement_errors"] == []
     assert result["robot_time"] > 0 and result["motion_time"] > 0
+
+
+def test_cli_rejects_an_off_table_scene_and_a_gui_without_display(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format: lesample-scene\nversion: 1\nname: bad\nbox: {slots: 4}\nitems:\n"
+                   "  - {id: o1, class: sugar_box, support: table, xy: [-0.09, -0.45]}\n"
+                   "  - {id: o5, class: pudding_box, support: table, xy: [0.9, -0.55]}\n")
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    proc = subprocess.run([sys.executable, "-m", "lesample", "loop", "--scene", str(bad),
+                           "--entropy", "0.3", "--perception", "synthetic", "--quiet"],
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == errors.FORMAT_ERROR, proc.stderr
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "item o5 at xy [0.90, -0.55] is off the table" in lines[0]
+    proc = subprocess.run([sys.executable, "-m", "lesample", "loop", "--scene", "s1",
+                           "--entropy", "0.3", "--perception", "synthetic", "--gui", "--quiet"],
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == errors.NO_DISPLAY, proc.stderr
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "--gui needs a display" in lines[0]
