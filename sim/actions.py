@@ -20,11 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from lesample.sim import digit
+from lesample.sim import digit, stance as stances
 from lesample.sim.motion import CollisionChecker, Held, birrt, time_parameterize
 from lesample.sim.stage import DT, Stage
 
-APPROACH_CONE = math.radians(50)  # widest forearm tilt from vertical we accept
+APPROACH_CONE = stances.APPROACH_CONE  # widest forearm tilt from vertical we accept
 SWIVELS = 24  # swivel angles tried per contact point
 LIFT = 0.10  # m: pre-grasp and pre-place poses stand this high above the contact
 HOVER = 0.016  # m: a placed item is released this far above its surface: the held item's
@@ -33,7 +33,6 @@ HOVER = 0.016  # m: a placed item is released this far above its surface: the he
 # item onto what is below and shoves it (it toppled s2's stack on the big can)
 SEAL_GAP = 0.008  # m: the cup stops this far above a top face and the suction pulls the item up
 # (a tilted cup pressed onto the face would shove the item)
-PLACE_SAMPLES = 40  # placement poses sampled per place
 PATH_TRIES = 5  # (contact, configuration) candidates given to BiRRT per action
 ATTACH_TIME = 0.3  # s: the suction seals (ours)
 RELEASE_TIME = 0.4  # s: vent and let the item settle (ours)
@@ -42,8 +41,8 @@ GRIP_FORCE = 1000.0  # N: the suction constraint's strength
 # Fraction of the joint speed limits the arms move at: at the full limits (FACTS.md) the
 # hand would pass 3 m/s and fling what it holds.
 SPEED_SCALE = 0.5
+STANCE_TRIES = 4  # other stances tried when the current one reaches nothing
 MAX_JUMP = 0.35  # rad: the most one joint may turn between points 2 cm apart on a vertical move
-MARGIN = 0.015  # m: clearance kept from tote walls and neighbours when sampling places
 
 
 @dataclass
@@ -74,11 +73,17 @@ class Hands:
         self.on_step = on_step
         self.robot_time = 0.0
         self.compute_time = 0.0
+        self.stance = stances.HOME
+        self.stances = stances.stances(stage.table_top)
+        self.walks = 0  # base moves made
 
     # ---- moving the real (simulated) arm -------------------------------------------
-    def _hold(self) -> None:
+    def _hold(self, moving: digit.Arm | None = None) -> None:
+        """Both arms at their joints (only ``moving`` when given: the other stands still),
+        the held item at its pose under the cup."""
         for side, arm in self.robot.arms.items():
-            digit.set_joints(self.client, arm, self.q[side])
+            if moving is None or arm is moving:
+                digit.set_joints(self.client, arm, self.q[side])
         if self.grip is not None:
             orn = digit.cup_pose(self.client, self.grip.arm)[1]
             child = p.multiplyTransforms([0, 0, 0], p.invertTransform([0, 0, 0], orn)[1],
@@ -95,19 +100,20 @@ class Hands:
             p.resetBaseVelocity(self.grip.held.body, [0, 0, 0], [0, 0, 0],
                                 physicsClientId=self.client)
 
-    def _tick(self) -> None:
-        self._hold()
+    def _tick(self, moving: digit.Arm | None = None) -> None:
+        self._hold(moving)
         if self.on_step is not None:
             self.on_step()
 
     def follow(self, arm: digit.Arm, waypoints) -> None:
         """Drive ``arm`` along ``waypoints`` at the joint speed limits, stepping physics."""
         traj = time_parameterize(waypoints, SPEED_SCALE)
+        self._hold()
         t = 0.0
         while t < traj.duration:
             t = min(t + DT, traj.duration)
             self.q[arm.side] = traj.at(t)
-            self._tick()
+            self._tick(arm)
             p.stepSimulation(physicsClientId=self.client)
         self.robot_time += traj.duration
 
@@ -189,27 +195,111 @@ class Hands:
 
     # ---- the actions --------------------------------------------------------------------
     def pick(self, obj: str) -> Outcome:
-        """Suction onto the top of ``obj`` at its simulator pose, lift it LIFT clear."""
+        """Suction onto the top of ``obj`` at its simulator pose, lift it LIFT clear; from
+        the current stance, or else from the first other stance that reaches it."""
         start = (self.robot_time, self.compute_time)
         position, _ = self.stage.pose(obj)
         lo, hi = self.stage.aabb(obj)
         contact = np.array([position[0], position[1], hi[2] + SEAL_GAP])
         body = self.stage.bodies[obj]
-        reasons = []
-        for arm in self.arms_by_distance(contact):
-            cands = ((up, at, None) for up, at in self.configurations(arm, contact))
-            found = self._timed(self.plan_to, arm, cands, {body})
-            if isinstance(found, str):
+
+        def attempt():
+            reasons = []
+            for arm in self.arms_by_distance(contact):
+                cands = ((up, at, None) for up, at in self.configurations(arm, contact))
+                found = self._timed(self.plan_to, arm, cands, {body})
+                if not isinstance(found, str):
+                    return arm, found
                 reasons.append(f"{arm.side} arm: {found}")
-                continue
-            path, up, _ = found
-            self.follow(arm, path)
-            self.follow(arm, up[::-1])
-            self._attach(obj, arm, hi[2] - lo[2])
-            self.dwell(ATTACH_TIME)
-            self.follow(arm, up)
-            return self._done(start)
-        return self._done(start, f"cannot pick {obj}: " + "; ".join(reasons))
+            return "; ".join(reasons)
+
+        got = self.from_a_stance(contact, attempt)
+        if isinstance(got, str):
+            return self._done(start, f"cannot pick {obj}: {got}")
+        arm, (path, up, _) = got
+        self.follow(arm, path)
+        self.follow(arm, up[::-1])
+        self._attach(obj, arm, hi[2] - lo[2])
+        self.dwell(ATTACH_TIME)
+        self.follow(arm, up)
+        return self._done(start)
+
+    # ---- stances ------------------------------------------------------------------------
+    def stance_order(self, point) -> list[stances.Stance]:
+        """The current stance, then up to STANCE_TRIES others from which an arm reaches
+        ``point`` (kinematically), the shortest walk first."""
+        table = self.stage.table_top
+        others = [s for s in self.stances if s != self.stance and stances.reaches(s, point)]
+        others.sort(key=lambda s: stances.walk_length(self.stance, s, table))
+        return [self.stance] + others[:STANCE_TRIES]
+
+    def stand(self, where: stances.Stance) -> None:
+        """Put the robot's bodies at ``where`` (no time passes: for planning, or a walk)."""
+        self.robot.move_base(where.x, where.y, where.yaw)
+        self._hold()
+
+    def from_a_stance(self, point, attempt, carrying: digit.Arm | None = None):
+        """``attempt()`` (a plan, or the reason there is none) from the current stance, else
+        from the others of ``stance_order``; a plan found elsewhere walks there first. The
+        carrying arm keeps its joints on the walk where that is collision-free at the new
+        stance, else it is brought home first. Returns the plan or every reason."""
+        origin, reasons = self.stance, []
+        for where in self.stance_order(point):
+            saved, carry = dict(self.q), None
+            if where != origin:
+                carry = self._carry(carrying, where, origin)
+                if carry is None:
+                    self.q = saved
+                    self.stand(origin)
+                    reasons.append(f"{_label(where)}: the held item cannot be carried there")
+                    continue
+            found = attempt()
+            if where != origin:
+                self.q = saved
+                self.stand(origin)
+            if not isinstance(found, str):
+                if where != origin:
+                    if carry:
+                        self.follow(carrying, carry)
+                    self.walk(where)
+                return found
+            reasons.append(f"{_label(where)}: {found}")
+        return reasons[0] + (f" (and {len(reasons) - 1} other stances)" if len(reasons) > 1
+                             else "")
+
+    def _carry(self, arm: digit.Arm | None, where: stances.Stance, origin: stances.Stance):
+        """Stand at ``where`` for planning, the carrying ``arm`` as it will arrive: [] when
+        its joints are collision-free there as they are, the path home (taken before the
+        walk) when home is, None when neither."""
+        self.stand(where)
+        if arm is None or self.checker(arm).valid(self.q[arm.side]):
+            return []
+        self.stand(origin)
+        path = self._carry_home(arm)
+        if path is None:
+            return None
+        self.q[arm.side] = arm.home()
+        self.stand(where)
+        return path if self.checker(arm).valid(arm.home()) else None
+
+    def _carry_home(self, arm: digit.Arm):
+        """A path that brings ``arm`` (and what it holds) home, [q] when it is there; None
+        when there is none."""
+        if np.allclose(self.q[arm.side], arm.home()):
+            return [self.q[arm.side]]
+        path = self._timed(birrt, self.checker(arm), self.q[arm.side], arm.home())
+        self.restore(arm)
+        return path
+
+    def walk(self, where: stances.Stance) -> None:
+        """The planar base move to ``where``: its walking time is robot time; physics runs
+        for the standstill at the end (the items rest meanwhile; nothing touches them)."""
+        seconds = stances.walk_time(self.stance, where, self.stage.table_top)
+        self.stand(where)
+        self.stance = where
+        self.walks += 1
+        self.dwell(stances.SETTLE)
+        self.robot_time += seconds - stances.SETTLE
 
     def _attach(self, obj: str, arm: digit.Arm, height: float) -> None:
         body = self.stage.bodies[obj]
@@ -226,15 +316,19 @@ class Hands:
         return Outcome(failure is None, failure, self.robot_time - start[0],
                        self.compute_time - start[1])
 
-    def place(self, spots, surface: int) -> Outcome:
+    def place(self, spots, surface: int, point=None) -> Outcome:
         """Lower the held item onto the first feasible of ``spots`` (x, y, bottom z, yaw) on
-        body ``surface``, release it, retreat and go home."""
+        body ``surface``, release it, retreat and go home; from the current stance, or else
+        from the first other stance that reaches ``point`` (the first spot's contact)."""
         start = (self.robot_time, self.compute_time)
         grip = self.grip
         if grip is None:
             return self._done(start, "the hand is empty")
         arm, held = grip.arm, grip.held
         original = held.orientation
+        spots = list(spots)
+        if not spots:
+            return self._done(start, f"cannot place {grip.obj}: no free spot to sample")
 
         def candidates():
             for x, y, bottom, yaw in spots:
@@ -244,10 +338,17 @@ class Hands:
                     yield up, q_at, yaw
                     break
 
-        found = self._timed(self.plan_to, arm, candidates(), {surface})
-        if isinstance(found, str):
+        def attempt():
+            found = self._timed(self.plan_to, arm, candidates(), {surface})
             held.orientation = original
             self.restore(arm)
+            return found
+
+        if point is None:
+            x, y, bottom, _ = spots[0]
+            point = (x, y, bottom + held.height + HOVER)
+        found = self.from_a_stance(point, attempt, carrying=arm)
+        if isinstance(found, str):
             return self._done(start, f"cannot place {grip.obj}: {found}")
         path, up, yaw = found
         turn = abs(_wrap(yaw - p.getEulerFromQuaternion(original)[2]))
@@ -272,6 +373,11 @@ class Hands:
             return False
         self.follow(arm, path)
         return True
+
+
+def _label(where: stances.Stance) -> str:
+    side = "far" if where.far else "near"
+    return f"from the {side} side at y {where.y:+.2f}"
 
 
 def _wrap(angle: float) -> float:

@@ -43,7 +43,7 @@ def _outcome(report: ExecutionReport, plan: str) -> None:
                        source=plan)
 
 
-@click.command(epilog=exit_codes(12, 13, 31, 32, 42))
+@click.command(epilog=exit_codes(12, 13, 31, 32, 42, 43))
 @click.argument("plan_path", metavar="PLAN")
 @click.option("--state", "state_path", required=True,
               help="The true world: a scene YAML (or s1 ... s5), or a --state-out file.")

@@ -16,7 +16,7 @@ from lesample.fileio import STDIO, dump_json, write_text
 from lesample.loop.planning import PlannerOptions
 
 
-@click.command(epilog=exit_codes(14, 31, 42, *PLANNER_CODES))
+@click.command(epilog=exit_codes(14, 31, 42, 43, *PLANNER_CODES))
 @click.option("--scene", required=True, help="Scene YAML, or a shipped scene (s1 ... s5).")
 @entropy_option()
 @method_option()
