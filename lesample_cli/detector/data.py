@@ -21,8 +21,12 @@ from lesample.detector.crops import N_FEATURES, CROP, crops
 from lesample.sim import layout
 
 SPLITS = {"train": 1, "val": 2, "test": 3}
-COPIES = 2  # bodies per class in the pool, so a scene may hold two items of a class
+COPIES = 3  # bodies per class in the pool, so a scene may hold three items of a class
 PARK = (0.0, 5.0, 0.0)
+ITEMS = (3, 13)  # items per training scene: at least, and fewer than
+DISTRACTORS = 4  # non-grocery bodies in the pool (background for the segmenter)
+COLOUR_JITTER = 0.04  # per channel, on each item's body and label colours
+ROBOT_SHOWN = 0.6  # share of the scenes with the robot in view
 
 
 def scene_seed(split: str, index: int, seed: int) -> np.random.SeedSequence:
@@ -56,6 +60,42 @@ class ClutterStage:
         self.fixtures = build_fixtures(self.client)
         self.pool = [(c, create_item(self.client, self.catalogue[c], PARK))
                      for c in self.catalogue.names for _ in range(COPIES)]
+        self.distractors = [self._distractor(k) for k in range(DISTRACTORS)]
+        self._robot()
+
+    def _robot(self) -> None:
+        """The robot itself, seen at the bottom of the head camera's view in the physical
+        world; its arms may reach over the table (partial occlusion)."""
+        from lesample.sim import digit
+
+        self.digit = digit.build_digit(self.client)
+        self.robot_home = [(b, *self.p.getBasePositionAndOrientation(b, physicsClientId=self.client))
+                           for b in self.digit.bodies]
+
+    def _pose_robot(self, rng: np.random.Generator) -> None:
+        from lesample.sim import digit
+
+        shown = rng.random() < ROBOT_SHOWN
+        for body, pos, orn in self.robot_home:
+            where = pos if shown else np.add(pos, PARK)
+            self.p.resetBasePositionAndOrientation(body, list(where), orn,
+                                                   physicsClientId=self.client)
+        if shown:
+            for arm in self.digit.arms.values():
+                q = np.clip(arm.home() + rng.normal(0, 0.35, 4), -digit.LIMITS, digit.LIMITS)
+                digit.set_joints(self.client, arm, q)
+
+    def _distractor(self, k: int) -> int:
+        """A thing on the table that is no grocery item: a box or a cylinder of its own size."""
+        from lesample.sim.bodies import create_box_body
+
+        p, c = self.p, self.client
+        if k % 2:
+            vis = p.createVisualShape(p.GEOM_CYLINDER, radius=0.02 + 0.01 * k, length=0.05 + 0.03 * k,
+                                      physicsClientId=c)
+            return p.createMultiBody(0, -1, vis, PARK, physicsClientId=c)
+        return create_box_body(c, (0.03 + 0.01 * k, 0.02 + 0.008 * k, 0.015 + 0.015 * k), PARK,
+                               (0.5, 0.5, 0.5, 1.0))
 
     def close(self) -> None:
         self.p.disconnect(self.client)
@@ -67,39 +107,72 @@ class ClutterStage:
             rgb = table if k == 0 else tote
             self.p.changeVisualShape(body, -1, rgbaColor=[*rgb, 1.0], physicsClientId=self.client)
 
-    def arrange(self, rng: np.random.Generator) -> dict[str, int]:
+    def _recolour_item(self, rng: np.random.Generator, cls: str, body: int) -> None:
+        """Print varies: each item's body and label colours jittered a little."""
+        item = self.catalogue[cls]
+        colours = [item.rgba] + ([item.label_rgba] if item.label_rgba is not None else [])
+        for k, rgba in enumerate(colours):
+            rgb = np.clip(np.array(rgba[:3]) * rng.uniform(0.9, 1.1)
+                          + rng.normal(0, COLOUR_JITTER, 3), 0, 1)
+            self.p.changeVisualShape(body, -1, shapeIndex=k, rgbaColor=[*rgb, 1.0],
+                                     physicsClientId=self.client)
+
+    def arrange(self, rng: np.random.Generator, items: tuple[int, int] = ITEMS) -> dict[str, int]:
         """Draw a scene; returns instance name -> body id of the items in it."""
         self._recolour(rng)
-        for _, body in self.pool:
+        for body in [b for _, b in self.pool] + self.distractors:
             self.p.resetBasePositionAndOrientation(body, PARK, (0, 0, 0, 1),
                                                    physicsClientId=self.client)
-        chosen = rng.choice(len(self.pool), size=int(rng.integers(3, 10)), replace=False)
-        placed: list[tuple] = []  # per stack: x, y, top z, footprint radius, yaw
+        chosen = rng.choice(len(self.pool), size=int(rng.integers(*items)), replace=False)
+        placed: list[tuple] = []  # per stack: x, y, top z, footprint radius, yaw, top item
         bodies = {}
+        self.support: dict[str, str] = {}  # the truth: each item's support (for evaluation)
         for n, k in enumerate(chosen):
             cls, body = self.pool[k]
-            if self._place(rng, self.catalogue[cls], body, placed):
+            self._recolour_item(rng, cls, body)
+            if self._place(rng, self.catalogue[cls], body, placed, f"i{n}"):
                 bodies[f"i{n}"] = body
+        self._scatter_distractors(rng, placed)
+        self._pose_robot(rng)
         return bodies
 
-    def _place(self, rng, item, body, placed) -> bool:
+    def _scatter_distractors(self, rng: np.random.Generator, placed: list[tuple]) -> None:
+        """Half of the scenes get one to three distractors among the items, on the table."""
+        if rng.random() < 0.5:
+            return
+        for k in rng.choice(DISTRACTORS, size=int(rng.integers(1, 4)), replace=False):
+            body = self.distractors[k]
+            xy = self._free_spot(rng, 0.05, placed, in_box=False)
+            if xy is None:
+                continue
+            rgb = rng.uniform(0.05, 0.95, 3)
+            self.p.changeVisualShape(body, -1, rgbaColor=[*rgb, 1.0], physicsClientId=self.client)
+            lo, hi = self.p.getAABB(body, physicsClientId=self.client)
+            z = layout.TABLE_TOP_Z + (hi[2] - lo[2]) / 2
+            quat = self.p.getQuaternionFromEuler((0, 0, float(rng.uniform(-math.pi, math.pi))))
+            self.p.resetBasePositionAndOrientation(body, (*xy, z), quat, physicsClientId=self.client)
+            placed.append((*xy, layout.TABLE_TOP_Z + hi[2] - lo[2], 0.05, 0.0, None))
+
+    def _place(self, rng, item, body, placed, name: str) -> bool:
         """Put ``item`` on a free spot of the table or the tote floor, or on top of a stack
         (then half of the time squared up with the item below, as scenes stack them)."""
         roll, yaw, height, radius = self._pose(rng, item)
         mode = rng.random()
         if mode < 0.3 and placed:
             k = int(rng.integers(len(placed)))
-            x0, y0, base, r0, yaw0 = placed[k]
+            x0, y0, base, r0, yaw0, below = placed[k]
             x, y = x0 + rng.normal(0, 0.015), y0 + rng.normal(0, 0.015)
             yaw = yaw0 if rng.random() < 0.5 else yaw
-            placed[k] = (x, y, base + height, max(radius, r0), yaw)
+            placed[k] = (x, y, base + height, max(radius, r0), yaw, name)
+            self.support[name] = below
         else:
             in_box = mode > 0.82
             xy = self._free_spot(rng, radius, placed, in_box)
             if xy is None:
                 return False
             (x, y), base = xy, layout.TABLE_TOP_Z + (layout.BOX_WALL if in_box else 0.0)
-            placed.append((x, y, base + height, radius, yaw))
+            placed.append((x, y, base + height, radius, yaw, name))
+            self.support[name] = "box" if in_box else "table"
         quat = self.p.getQuaternionFromEuler((roll, 0.0, yaw))
         self.p.resetBasePositionAndOrientation(body, (x, y, base + height / 2), quat,
                                                physicsClientId=self.client)
@@ -128,7 +201,7 @@ class ClutterStage:
                 if abs(x - cx) < layout.BOX_OUTER[0] / 2 + radius and \
                         abs(y - cy) < layout.BOX_OUTER[1] / 2 + radius:
                     continue
-            if all(math.hypot(x - px, y - py) > radius + pr for px, py, _, pr, _ in placed):
+            if all(math.hypot(x - px, y - py) > radius + pr for px, py, _, pr, *_ in placed):
                 return x, y
         return None
 

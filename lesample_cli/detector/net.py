@@ -56,9 +56,10 @@ class Classifier:
     """A trained CropNet with its temperature, in eval mode."""
 
     def __init__(self, net: CropNet, classes: tuple[str, ...], temperature: float = 1.0,
-                 meta: dict[str, Any] | None = None):
+                 meta: dict[str, Any] | None = None, segmenter: Any = None):
         self.net, self.classes, self.temperature = net.eval(), classes, temperature
         self.meta = meta or {}
+        self.segmenter = segmenter  # the instance segmenter trained with it (segment.Segmenter)
 
     @torch.no_grad()
     def probabilities(self, patches: np.ndarray, features: np.ndarray) -> np.ndarray:
@@ -83,9 +84,13 @@ class Classifier:
             raise FileError(f"cannot write: {err.strerror or err}", source=str(path)) from None
 
     def save(self, path: str | Path) -> None:
-        torch.save({"format": FORMAT, "version": VERSION, "classes": list(self.classes),
-                    "crop": CROP, "temperature": float(self.temperature),
-                    "state_dict": self.net.state_dict(), "meta": self.meta}, str(path))
+        data = {"format": FORMAT, "version": VERSION, "classes": list(self.classes),
+                "crop": CROP, "temperature": float(self.temperature),
+                "state_dict": self.net.state_dict(), "meta": self.meta}
+        if self.segmenter is not None:
+            data["segmenter"] = {"state_dict": self.segmenter.net.state_dict(),
+                                 "width": self.segmenter.net.width}
+        torch.save(data, str(path))
 
 
 def load_classifier(path: str | Path | None = None,
@@ -112,4 +117,21 @@ def load_classifier(path: str | Path | None = None,
     except (RuntimeError, KeyError, TypeError) as err:
         first = str(err).strip().splitlines()[0][:160]
         raise FormatError(f"weights do not fit the network: {first}", source=source) from None
-    return Classifier(net, names, float(data.get("temperature", 1.0)), dict(data.get("meta") or {}))
+    return Classifier(net, names, float(data.get("temperature", 1.0)), dict(data.get("meta") or {}),
+                      _segmenter(data.get("segmenter"), source))
+
+
+def _segmenter(data: Any, source: str):
+    """The segmenter stored beside the classifier, or None (weights of an older version)."""
+    from lesample.detector.segment import SegNet, Segmenter
+
+    if data is None:
+        return None
+    try:
+        net = SegNet(int(data["width"]))
+        net.load_state_dict(data["state_dict"])
+    except (RuntimeError, KeyError, TypeError, ValueError) as err:
+        first = str(err).strip().splitlines()[0][:160]
+        raise FormatError(f"segmenter weights do not fit the network: {first}",
+                          source=source) from None
+    return Segmenter(net)

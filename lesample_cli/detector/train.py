@@ -19,8 +19,10 @@ import torch
 from torch import nn
 
 from lesample.core.catalogue import default_catalogue
-from lesample.detector import data
+from lesample.detector import data, scenes
+from lesample.detector.crops import crops
 from lesample.detector.net import Classifier, CropNet, to_tensors
+from lesample.detector.train_seg import train_segmenter
 
 CHUNK = 100  # scenes per rendering job
 THREADS = 2
@@ -29,28 +31,55 @@ THREADS = 2
 @dataclass(frozen=True)
 class TrainConfig:
     seed: int = 0
-    train_scenes: int = 2500
-    val_scenes: int = 250
+    train_scenes: int = 2000
+    val_scenes: int = 200
     epochs: int = 10
     batch: int = 128
     lr: float = 3e-3
     workers: int = 2
+    seg_scenes: int = 1000  # the first of the training scenes also train the segmenter
+    seg_steps: int = 2000
+    seg_batch: int = 16
+    seg_crop: int = 112  # the segmenter trains on square crops of its input, pixels
+    seg_lr: float = 4e-3
 
 
-def _render_chunk(job: tuple[str, int, int, int]) -> data.Dataset:
-    split, start, count, seed = job
-    return data.render_split(split, count, seed, start=start)
+def _render_chunk(job: tuple[str, int, int, int, int]):
+    """Crops of every visible item, and the segmenter's samples of the first ``with_seg``
+    scenes, from one rendering of scenes ``start .. start + count - 1``."""
+    split, start, count, seed, with_seg = job
+    names = default_catalogue().names
+    cut, seg = [], []
+    for k, scene in enumerate(scenes.scenes(split, count, seed, start)):
+        cut += [(c.patch, c.features, names.index(scene.classes[c.name]), c.pixels)
+                for c in crops(scene.frame)]
+        if k < with_seg:
+            seg.append(scenes.seg_sample(scene.frame))
+    return _dataset(cut), (scenes.seg_set(seg) if seg else None)
 
 
-def render(split: str, n_scenes: int, seed: int, workers: int) -> data.Dataset:
-    jobs = [(split, s, min(CHUNK, n_scenes - s), seed) for s in range(0, n_scenes, CHUNK)]
+def _dataset(cut: list[tuple]) -> data.Dataset:
+    if not cut:
+        return data.Dataset.empty()
+    patches, feats, labels, pixels = zip(*cut)
+    return data.Dataset(np.stack(patches), np.stack(feats), np.array(labels, np.int64),
+                        np.array(pixels, np.int64))
+
+
+def render(split: str, n_scenes: int, seed: int, workers: int, seg_scenes: int = 0):
+    """The crops of ``n_scenes`` scenes of ``split`` and the segmenter's set of the first
+    ``seg_scenes`` of them (None when 0)."""
+    jobs = [(split, s, min(CHUNK, n_scenes - s), seed, max(0, min(CHUNK, seg_scenes - s)))
+            for s in range(0, n_scenes, CHUNK)]
     if workers > 1:
         with multiprocessing.get_context("spawn").Pool(workers) as pool:
             parts = pool.map(_render_chunk, jobs)
     else:
         parts = [_render_chunk(j) for j in jobs]
-    return data.Dataset(*(np.concatenate([getattr(p, f) for p in parts])
-                          for f in ("patches", "features", "labels", "pixels")))
+    crops_set = data.Dataset(*(np.concatenate([getattr(p, f) for p, _ in parts])
+                               for f in ("patches", "features", "labels", "pixels")))
+    segs = [s for _, s in parts if s is not None]
+    return crops_set, (scenes.SegSet.concat(segs) if segs else None)
 
 
 def augment(x: torch.Tensor, f: torch.Tensor, gen: torch.Generator):
@@ -105,10 +134,13 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> Classifier:
     torch.use_deterministic_algorithms(True)
     classes = default_catalogue().names
     tick = time.perf_counter()
-    train_set = render("train", cfg.train_scenes, cfg.seed, cfg.workers)
-    val_set = render("val", cfg.val_scenes, cfg.seed, cfg.workers)
-    log(f"rendered {len(train_set.labels)} training and {len(val_set.labels)} validation crops "
-        f"in {time.perf_counter() - tick:.0f} s")
+    train_set, seg_set = render("train", cfg.train_scenes, cfg.seed, cfg.workers,
+                                min(cfg.seg_scenes, cfg.train_scenes))
+    val_set, _ = render("val", cfg.val_scenes, cfg.seed, cfg.workers)
+    log(f"rendered {len(train_set.labels)} training and {len(val_set.labels)} validation crops, "
+        f"{len(seg_set.height)} segmenter scenes, in {time.perf_counter() - tick:.0f} s")
+    segmenter = train_segmenter(seg_set, cfg, log)
+    del seg_set
     x, f = to_tensors(train_set.patches, train_set.features)
     y = torch.from_numpy(train_set.labels)
     net = CropNet(len(classes))
@@ -128,5 +160,6 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> Classifier:
     log(f"validation accuracy {accuracy:.4f}, temperature {temperature:.3f}")
     meta = {"seed": cfg.seed, "train_scenes": cfg.train_scenes, "val_scenes": cfg.val_scenes,
             "epochs": cfg.epochs, "train_crops": int(len(y)), "val_accuracy": round(accuracy, 4),
-            "train_seconds": round(time.perf_counter() - tick, 1), "torch": str(torch.__version__)}
-    return Classifier(net, classes, temperature, meta)
+            "train_seconds": round(time.perf_counter() - tick, 1), "torch": str(torch.__version__),
+            **segmenter.meta}
+    return Classifier(net, classes, temperature, meta, segmenter)

@@ -1,0 +1,73 @@
+"""Whole rendered scenes: the frame, and the truth about it (classes, supports), for training
+the segmenter and for evaluating the whole detector. The truth is the simulator's: it is used
+only as a label, never as an input to perception.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterator
+
+import numpy as np
+
+from lesample.detector import camera, segment
+from lesample.detector.camera import Frame
+from lesample.detector.data import ITEMS, ClutterStage, jittered_camera, random_light, scene_seed
+
+BOX_SLOTS = 4  # the renders' task: a tote of four slots
+
+
+@dataclass
+class Rendered:
+    frame: Frame  # with the simulator's instance masks: labels, for evaluation only
+    classes: dict[str, str]  # instance name -> class
+    support: dict[str, str]  # instance name -> "table", "box" or the instance below
+    box_slots: int = BOX_SLOTS
+
+
+def render_scene(stage: ClutterStage, split: str, index: int, seed: int,
+                 items: tuple[int, int] = ITEMS) -> Rendered:
+    rng = np.random.default_rng(scene_seed(split, index, seed))
+    bodies = stage.arrange(rng, items)
+    frame = camera.render(stage.client, bodies, jittered_camera(rng), random_light(rng))
+    cls_of = {body: cls for cls, body in stage.pool}
+    return Rendered(frame, {n: cls_of[b] for n, b in bodies.items()},
+                    {n: stage.support[n] for n in bodies})
+
+
+def scenes(split: str, n_scenes: int, seed: int, start: int = 0,
+           items: tuple[int, int] = ITEMS) -> Iterator[Rendered]:
+    stage = ClutterStage()
+    try:
+        for index in range(start, start + n_scenes):
+            yield render_scene(stage, split, index, seed, items)
+    finally:
+        stage.close()
+
+
+@dataclass
+class SegSet:
+    """The segmenter's training set: its inputs at half resolution and its targets."""
+
+    rgb: np.ndarray  # (N, h, w, 3) uint8
+    height: np.ndarray  # (N, h, w) float16, the network's height channel (decimetres)
+    has_depth: np.ndarray  # (N,) bool: a table plane was found
+    target: np.ndarray  # (N, 2, h/2, w/2) uint8: object, core depth, times 255
+
+    @staticmethod
+    def concat(parts: list["SegSet"]) -> "SegSet":
+        return SegSet(*(np.concatenate([getattr(p, f) for p in parts])
+                        for f in ("rgb", "height", "has_depth", "target")))
+
+
+def seg_sample(frame: Frame) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray]:
+    height = segment.height_map(frame.depth, frame.K)
+    x = segment.net_input(frame.rgb, height)
+    rgb = np.clip((x[:3] + 1.0) * 127.5 + 0.5, 0, 255).astype(np.uint8)
+    target = np.clip(segment.targets(frame.instances) * 255 + 0.5, 0, 255).astype(np.uint8)
+    return np.moveaxis(rgb, 0, 2), x[3].astype(np.float16), height is not None, target
+
+
+def seg_set(samples: list[tuple]) -> SegSet:
+    rgb, height, has_depth, target = zip(*samples)
+    return SegSet(np.stack(rgb), np.stack(height), np.array(has_depth), np.stack(target))

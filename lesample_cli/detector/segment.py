@@ -1,0 +1,247 @@
+"""Class-agnostic instance segmentation from pixels: RGB, and depth when there is depth.
+
+A small plain-torch encoder-decoder (``SegNet``) looks at the image at half resolution and
+gives, at quarter resolution, two maps per pixel: *object* (any grocery item, as opposed to
+table, tote, robot, distractors and sky) and *core* (how deep inside its own instance the
+pixel lies: the distance to the instance's border divided by the instance's largest such
+distance, so 1 at the centre of every instance, small or large). Instances are the connected
+cores (``CORE`` and above); every object pixel then joins the core nearest to it (a learned
+split of touching objects, as in the deep watershed transform of Bai and Urtasun, 2017).
+The quarter-resolution labels are carried to full resolution and cut by the full-resolution
+object map.
+
+Depth, when given, enters as each pixel's height above the table plane, fitted by RANSAC on
+the back-projected depth (camera frame, so no camera pose is needed), and a channel saying
+that depth is present. Without depth both are zero: one network serves RGB-D and RGB, as it
+is trained with the depth channels dropped from a share of its scenes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from torch import nn
+
+IN_CHANNELS = 5  # R, G, B, height above the table (decimetres), depth present
+SCALE_IN, SCALE_OUT = 2, 4  # the network's input and output, in image pixels per pixel
+CORE = 0.45  # a core pixel lies this deep inside its instance (0 border .. 1 centre)
+OBJECT = 0.5
+MIN_CORE = 2  # output pixels of a core
+HEIGHT_SCALE = 10.0  # metres -> decimetres
+PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the height map
+MIN_PLANE_SHARE = 0.05  # the table holds at least this share of the seen area
+
+
+def _conv(cin: int, cout: int, stride: int = 1) -> nn.Sequential:
+    return nn.Sequential(nn.Conv2d(cin, cout, 3, stride=stride, padding=1, bias=False),
+                         nn.BatchNorm2d(cout), nn.ReLU(inplace=True))
+
+
+class SegNet(nn.Module):
+    """Input (N, 5, H, W), H and W multiples of 8; output (N, 2, H/2, W/2) logits: object, core.
+    An encoder to 1/8 of the input and a light top-down path back to 1/2 (feature-pyramid
+    style: the coarse features upsampled and added to a 1x1 projection of the finer ones)."""
+
+    def __init__(self, width: int = 12):
+        super().__init__()
+        w = self.width = width
+        self.stem = nn.Sequential(_conv(IN_CHANNELS, w, 2), _conv(w, w))  # 1/2 of the input
+        self.down1 = nn.Sequential(_conv(w, 2 * w, 2), _conv(2 * w, 2 * w))  # 1/4
+        self.down2 = nn.Sequential(_conv(2 * w, 4 * w, 2), _conv(4 * w, 4 * w))  # 1/8
+        self.top2 = nn.Conv2d(4 * w, 2 * w, 1)
+        self.fuse1 = _conv(2 * w, 2 * w)
+        self.top1 = nn.Conv2d(2 * w, w, 1)
+        self.fuse0 = _conv(w, w)
+        self.head = nn.Conv2d(w, 2, 1)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        up = nn.functional.interpolate
+        s0 = self.stem(x)
+        s1 = self.down1(s0)
+        s2 = self.down2(s1)
+        f1 = self.fuse1(s1 + up(self.top2(s2), scale_factor=2, mode="nearest"))
+        f0 = self.fuse0(s0 + up(self.top1(f1), scale_factor=2, mode="nearest"))
+        return self.head(f0)
+
+
+# --- the network's input -------------------------------------------------------------------
+
+def fit_table_plane(depth: np.ndarray, K: np.ndarray, rng: np.random.Generator | None = None,
+                    iterations: int = 150) -> tuple[np.ndarray, float] | None:
+    """The table plane ``n . p = d`` (camera frame, ``n`` pointing towards the camera) fitted
+    by RANSAC to the back-projected depth: among the planes facing the camera from above, the
+    one holding the largest metric area within ``PLANE_TOL`` (each point weighted by its depth
+    squared, so the robot's own torso right under the camera does not win). None when no
+    plane holds enough."""
+    rng = rng or np.random.default_rng(0)
+    pts = _camera_points(depth, K, step=8)
+    if len(pts) < 100:
+        return None
+    area = pts[:, 2] ** 2  # a pixel sees an area growing with depth squared: score metric area
+    planes = []
+    trios = rng.integers(0, len(pts), size=(iterations, 3))
+    for a, b, c in trios:
+        n = np.cross(pts[b] - pts[a], pts[c] - pts[a])
+        norm = np.linalg.norm(n)
+        if norm < 1e-9:
+            continue
+        n = n / norm
+        if n[1] > 0:  # camera y points down: the table's normal points up, to -y
+            n = -n
+        if n[1] > -0.3:  # a wall, not a table, seen from above
+            continue
+        d = float(n @ pts[a])
+        planes.append((float(area[np.abs(pts @ n - d) < PLANE_TOL].sum()), n, d))
+    if not planes:
+        return None
+    score, n, d = max(planes, key=lambda t: t[0])
+    if score < MIN_PLANE_SHARE * area.sum():
+        return None
+    best = (n, d)
+    n, d = best
+    inliers = pts[np.abs(pts @ n - d) < PLANE_TOL]
+    centre = inliers.mean(axis=0)  # least-squares refinement on the inliers
+    _, _, vt = np.linalg.svd(inliers - centre, full_matrices=False)
+    n = vt[2] if vt[2][1] < 0 else -vt[2]
+    return n, float(n @ centre)
+
+
+def _camera_points(depth: np.ndarray, K: np.ndarray, step: int = 1) -> np.ndarray:
+    h, w = depth.shape
+    v, u = np.mgrid[0:h:step, 0:w:step]
+    z = depth[::step, ::step]
+    ok = np.isfinite(z) & (z > 0.05) & (z < 4.0)
+    z, u, v = z[ok], u[ok], v[ok]
+    return np.stack([(u + 0.5 - K[0, 2]) * z / K[0, 0], (v + 0.5 - K[1, 2]) * z / K[1, 1], z], 1)
+
+
+def height_map(depth: np.ndarray, K: np.ndarray) -> np.ndarray | None:
+    """Each pixel's height above the fitted table plane, metres (0 where depth is missing);
+    None when no table plane is found."""
+    plane = fit_table_plane(depth, K)
+    if plane is None:
+        return None
+    n, d = plane
+    h, w = depth.shape
+    # n . (x, y, z) with x = (u - cx) z / fx, y = (v - cy) z / fy: z times a per-pixel factor
+    cols = (n[0] * (np.arange(w, dtype=np.float32) + 0.5 - K[0, 2]) / K[0, 0]).astype(np.float32)
+    rows = (n[1] * (np.arange(h, dtype=np.float32) + 0.5 - K[1, 2]) / K[1, 1]).astype(np.float32)
+    z = depth.astype(np.float32)
+    height = z * (rows[:, None] + cols[None, :] + np.float32(n[2])) - np.float32(d)
+    ok = np.isfinite(z) & (z > 0.05) & (z < 4.0)
+    return np.where(ok, height, np.float32(0.0))
+
+
+def _area_down(image: np.ndarray, k: int) -> np.ndarray:
+    h, w = image.shape[:2]
+    h, w = h - h % k, w - w % k
+    img = image[:h, :w].astype(np.float32)
+    return img.reshape(h // k, k, w // k, k, *img.shape[2:]).mean(axis=(1, 3))
+
+
+def net_input(rgb: np.ndarray, height: np.ndarray | None) -> np.ndarray:
+    """(5, H/2, W/2) float32: RGB in [-1, 1], height above the table (decimetres, clipped),
+    depth present; cropped to a multiple of 16 image pixels."""
+    h, w = rgb.shape[:2]
+    h, w = h - h % 16, w - w % 16
+    out = np.zeros((IN_CHANNELS, h // SCALE_IN, w // SCALE_IN), np.float32)
+    out[:3] = np.moveaxis(_area_down(rgb[:h, :w], SCALE_IN), 2, 0) / 127.5 - 1.0
+    if height is not None:
+        out[3] = np.clip(_area_down(height[:h, :w], SCALE_IN) * HEIGHT_SCALE, -0.5, 3.0)
+        out[4] = 1.0
+    return out
+
+
+# --- training targets ----------------------------------------------------------------------
+
+def targets(instances: np.ndarray) -> np.ndarray:
+    """(2, H/4, W/4) float32 targets from a full-resolution instance map: object, core depth."""
+    from scipy import ndimage
+
+    h, w = instances.shape
+    h, w = h - h % 16, w - w % 16
+    lab = instances[SCALE_OUT // 2:h:SCALE_OUT, SCALE_OUT // 2:w:SCALE_OUT]
+    out = np.zeros((2,) + lab.shape, np.float32)
+    out[0] = lab > 0
+    # a pixel's distance to the nearest pixel of another label (its own instance's border)
+    edge = np.zeros(lab.shape, bool)
+    edge[:, 1:] |= lab[:, 1:] != lab[:, :-1]
+    edge[:, :-1] |= lab[:, 1:] != lab[:, :-1]
+    edge[1:] |= lab[1:] != lab[:-1]
+    edge[:-1] |= lab[1:] != lab[:-1]
+    dist = ndimage.distance_transform_edt(~edge) + 1.0
+    dist[lab == 0] = 0.0
+    if lab.max() > 0:
+        peak = ndimage.maximum(dist, lab, index=np.arange(lab.max() + 1))
+        peak = np.asarray(peak, dtype=np.float64)
+        out[1] = np.where(lab > 0, dist / np.maximum(peak[lab], 1.0), 0.0)
+    return out
+
+
+# --- from the network's maps to instances --------------------------------------------------
+
+@dataclass
+class Segmentation:
+    instances: np.ndarray  # (H, W) int32, 0 background, k > 0 the k-th found instance
+    count: int
+
+
+def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int],
+                        obj_full: np.ndarray) -> Segmentation:
+    """Connected cores, each object pixel joined to its nearest core, at the maps' resolution;
+    then carried to ``shape`` and cut by ``obj_full``, the full-resolution object map."""
+    from scipy import ndimage
+
+    fg = obj > OBJECT
+    seeds, n = ndimage.label(fg & (core > CORE))
+    if n == 0:
+        return Segmentation(np.zeros(shape, np.int32), 0)
+    sizes = np.bincount(seeds.ravel(), minlength=n + 1)
+    keep = sizes >= MIN_CORE
+    keep[0] = False
+    remap = np.zeros(n + 1, np.int32)
+    remap[keep] = np.arange(1, int(keep.sum()) + 1)
+    seeds = remap[seeds]
+    if seeds.max() == 0:
+        return Segmentation(np.zeros(shape, np.int32), 0)
+    _, (iy, ix) = ndimage.distance_transform_edt(seeds == 0, return_indices=True)
+    low = np.where(fg, seeds[iy, ix], 0)
+    h, w = shape
+    rows = np.minimum(np.arange(h) // SCALE_OUT, low.shape[0] - 1)
+    cols = np.minimum(np.arange(w) // SCALE_OUT, low.shape[1] - 1)
+    full = low[rows][:, cols] * obj_full
+    return Segmentation(full.astype(np.int32), int(seeds.max()))
+
+
+class Segmenter:
+    """A trained SegNet in eval mode."""
+
+    def __init__(self, net: SegNet, meta: dict | None = None):
+        self.net, self.meta = net.eval(), dict(meta or {})
+
+    @torch.no_grad()
+    def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> tuple[np.ndarray, ...]:
+        """Object and core probabilities at quarter resolution, and the object map at full
+        resolution (bilinear), for the image's area that is a multiple of 16 pixels. One
+        image runs on one thread (faster than two on a shared machine)."""
+        x = torch.from_numpy(net_input(rgb, height))[None]
+        threads = torch.get_num_threads()
+        torch.set_num_threads(1)
+        try:
+            logits = self.net(x)
+        finally:
+            torch.set_num_threads(threads)
+        prob = torch.sigmoid(logits)
+        h, w = rgb.shape[:2]
+        hc, wc = h - h % 16, w - w % 16
+        full = nn.functional.interpolate(logits[:, :1], size=(hc, wc), mode="bilinear",
+                                         align_corners=False)
+        obj_full = np.zeros((h, w), bool)
+        obj_full[:hc, :wc] = (full[0, 0] > 0).numpy()
+        return prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full
+
+    def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:
+        obj, core, obj_full = self.maps(rgb, height)
+        return instances_from_maps(obj, core, rgb.shape[:2], obj_full)
