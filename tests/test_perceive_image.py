@@ -127,12 +127,6 @@ def test_missing_image(tmp_path):
     _check(invoke("perceive", tmp_path / "nope.png", "-H", 0.3), FILE_ERROR, "nope.png")
 
 
-def test_missing_sidecar(captured, tmp_path):
-    png = tmp_path / "alone.png"
-    shutil.copy(captured["clear"][1], png)
-    _check(invoke("perceive", png, "-H", 0.3), FILE_ERROR, "alone.npz", "no sidecar")
-
-
 def test_wrong_size_image(captured, tmp_path):
     png = tmp_path / "small.png"
     with Image.open(captured["clear"][1]) as img:
@@ -179,3 +173,105 @@ def test_missing_weights(captured, tmp_path):
 def test_image_and_scene_together_is_a_usage_error(captured):
     result = invoke("perceive", captured["clear"][1], "--scene", "s1", "-H", 0.3)
     assert result.exit_code == 2 and "either IMAGE or --scene" in result.output
+
+
+# --- a camera's files: the PNG alone, depth as PNG or .npy, a camera file -------------------
+
+def _alone(captured, tmp_path, name="alone"):
+    """The clear scene's PNG without its sidecar, and the sidecar's depth and camera."""
+    png = tmp_path / f"{name}.png"
+    shutil.copy(captured["clear"][1], png)
+    with np.load(sidecar_path(captured["clear"][1])) as side:
+        return png, side["depth"].copy(), side["K"].copy(), side["T_world_cam"].copy()
+
+
+def test_perceive_finds_the_objects_in_a_png_without_its_sidecar(captured, tmp_path):
+    png, *_ = _alone(captured, tmp_path)
+    out = tmp_path / "belief.json"
+    result = invoke("perceive", png, "-H", 0.3, "--seed", 1, "-o", out)
+    assert result.exit_code == 0, result.output
+    belief = load_belief(str(out))
+    assert len(belief.objects) == 5  # the clear scene's five items, the stack split in two
+    assert abs(belief.entropy - 0.3) < 0.005
+    assert belief.provenance["mode"] == "rgb"
+
+
+def test_perceive_with_depth_png_and_camera_file(captured, tmp_path):
+    from lesample.detector.inputs import save_depth_png
+
+    png, depth, K, pose = _alone(captured, tmp_path)
+    depth_png = tmp_path / "depth.png"
+    save_depth_png(depth_png, depth)
+    cam = tmp_path / "camera.yaml"
+    cam.write_text(f"fx: {K[0, 0]}\nfy: {K[1, 1]}\ncx: {K[0, 2]}\ncy: {K[1, 2]}\n"
+                   f"T_world_cam: {pose.tolist()}\n")
+    out = tmp_path / "belief.json"
+    result = invoke("perceive", png, "--depth", depth_png, "--camera", cam, "-H", 0.0, "-o", out)
+    assert result.exit_code == 0, result.output
+    belief = load_belief(str(out))
+    assert belief.provenance["mode"] == "rgb-d"
+    assert len(belief.objects) == 5
+    scene = load_scene(str(captured["clear"][0]))
+    # the same classes and the same structure, up to the names: one stack, one item in the box
+    assert sorted(belief.top(o) for o in belief.ids()) == sorted(scene.classes.values())
+    stacked = [o for o in belief.ids() if belief.graph.support[o] not in ("table", "box")]
+    assert [belief.top(o) for o in stacked] == ["gelatin_box"]
+    assert belief.top(belief.graph.support[stacked[0]]) == "cracker_box"
+    boxed = [o for o in belief.ids() if belief.graph.support[o] == "box"]
+    assert [belief.top(o) for o in boxed] == ["potted_meat_can"]
+
+
+def test_perceive_with_npy_depth_in_millimetres(captured, tmp_path):
+    png, depth, K, _ = _alone(captured, tmp_path)
+    npy = tmp_path / "depth.npy"
+    np.save(npy, depth * 1000.0)
+    intrinsics = f"{K[0, 0]},{K[1, 1]},{K[0, 2]},{K[1, 2]}"
+    out = tmp_path / "belief.json"
+    result = invoke("perceive", png, "--depth", npy, "--depth-units", "mm", "--intrinsics",
+                    intrinsics, "-H", 0.2, "-o", out)
+    assert result.exit_code == 0, result.output
+    assert len(load_belief(str(out)).objects) == 5
+
+
+@pytest.mark.parametrize("name, content, words", [
+    ("depth.png", b"\x89PNG\r\n\x1a\n broken", ("not a PNG depth image",)),
+    ("depth.npy", b"\x93NUMPY garbage", ("not a numpy .npy depth array",)),
+    ("small.npy", None, ("depth is 320x240, the image 640x480",)),
+    ("rgb.png", "rgb", ("16-bit",)),
+])
+def test_a_corrupted_depth_file_is_one_line(captured, tmp_path, name, content, words):
+    png, depth, *_ = _alone(captured, tmp_path)
+    bad = tmp_path / name
+    if content is None:
+        np.save(bad, depth[::2, ::2])
+    elif content == "rgb":
+        shutil.copy(png, bad)
+    else:
+        bad.write_bytes(content)
+    _check(invoke("perceive", png, "--depth", bad, "-H", 0.3), FORMAT_ERROR, str(bad), *words)
+
+
+def test_a_missing_depth_file_is_a_file_error(captured, tmp_path):
+    png, *_ = _alone(captured, tmp_path)
+    _check(invoke("perceive", png, "--depth", tmp_path / "none.png", "-H", 0.3), FILE_ERROR,
+           "none.png", "no such depth file")
+
+
+@pytest.mark.parametrize("name, text, words", [
+    ("cam.yaml", "fx: [1, 2\n", ("not a YAML/JSON camera file",)),
+    ("cam.json", "{\"fx\": 500,", ("not a YAML/JSON camera file",)),
+    ("cam.yaml", "fx: 500\nfy: 500\ncx: 320\n", ("missing cy",)),
+    ("cam.yaml", "K: [[1, 0], [0, 1]]\n", ("K must be 3x3",)),
+    ("cam.yaml", "- 1\n- 2\n", ("a camera file is a mapping",)),
+])
+def test_a_corrupted_camera_file_is_one_line(captured, tmp_path, name, text, words):
+    png, *_ = _alone(captured, tmp_path)
+    bad = tmp_path / name
+    bad.write_text(text)
+    _check(invoke("perceive", png, "--camera", bad, "-H", 0.3), FORMAT_ERROR, str(bad), *words)
+
+
+def test_bad_intrinsics_option_is_one_line(captured, tmp_path):
+    png, *_ = _alone(captured, tmp_path)
+    _check(invoke("perceive", png, "--intrinsics", "500,500", "-H", 0.3), FORMAT_ERROR,
+           "--intrinsics")

@@ -19,17 +19,32 @@ from lesample.core.scene import load_scene
               help="Scene YAML, or a shipped scene's name (s1 ... s5): the synthetic detector.")
 @click.option("--weights", default=None,
               help="Detector weights for IMAGE (default: the shipped ones).")
+@click.option("--depth", default=None,
+              help="Depth for IMAGE: a 16-bit PNG or a .npy array of the image's size, along "
+                   "the optical axis (0 = no reading). Without it (and without a sidecar) "
+                   "IMAGE is perceived from RGB alone.")
+@click.option("--depth-units", type=click.Choice(["mm", "m"]), default=None,
+              help="Units of --depth [default: mm for PNG, m for .npy].")
+@click.option("--camera", "camera_file", default=None,
+              help="Camera file (YAML/JSON): fx, fy, cx, cy or K; optionally T_world_cam or "
+                   "eye and target. Default: the robot's head camera.")
+@click.option("--intrinsics", default=None, metavar="FX,FY,CX,CY",
+              help="Pinhole intrinsics in pixels (override --camera's).")
+@click.option("--box-slots", type=click.IntRange(1, 64), default=None,
+              help="The tote's floor slots of the task [default: the sidecar's, else 4].")
 @entropy_option()
 @noise_option
 @seed_option
 @output_option()
-def perceive(image: str | None, scene_path: str | None, weights: str | None, entropy: float,
-             noise: str, seed: int, output: str) -> None:
+def perceive(image: str | None, scene_path: str | None, weights: str | None, depth: str | None,
+             depth_units: str | None, camera_file: str | None, intrinsics: str | None,
+             box_slots: int | None, entropy: float, noise: str, seed: int, output: str) -> None:
     """Perceive a scene and write the belief over scene graphs as JSON.
 
-    With IMAGE (a PNG written by ``lesample capture``, with its .npz sidecar next to it) the
-    trained detector classifies each visible instance from its pixels and places it from
-    depth; hidden objects are not in the belief.
+    With IMAGE (a camera's PNG) the trained detector finds the objects itself (RGB-D with
+    --depth, RGB alone without), classifies each from its pixels and infers what rests on
+    what; hidden objects are not in the belief. A PNG written by ``lesample capture`` brings
+    depth and camera in its .npz sidecar (its masks only name the items found).
 
     The synthetic detector gives each object its true class with high confidence (it is a
     sensor model, so it may read the scene); entropy is then added until the belief's H
@@ -37,15 +52,23 @@ def perceive(image: str | None, scene_path: str | None, weights: str | None, ent
 
     Example:  lesample perceive --scene s1 --entropy 0.4 --seed 3 -o belief.json
               lesample perceive s1.png --entropy 0.4 --seed 3 -o belief.json
+              lesample perceive photo.png --depth photo_depth.png --camera cam.yaml -H 0.4
     """
     if (image is None) == (scene_path is None):
         raise click.UsageError("give either IMAGE or --scene, not both or neither")
-    if weights is not None and image is None:
-        raise click.UsageError("--weights applies to IMAGE only")
+    image_only = {"--weights": weights, "--depth": depth, "--depth-units": depth_units,
+                  "--camera": camera_file, "--intrinsics": intrinsics, "--box-slots": box_slots}
+    if image is None and any(v is not None for v in image_only.values()):
+        given = [k for k, v in image_only.items() if v is not None]
+        raise click.UsageError(f"{', '.join(given)} appl{'ies' if len(given) == 1 else 'y'} "
+                               "to IMAGE only")
     if image is not None:
         from lesample.detector.pipeline import belief_from_image
 
-        write_text(output, dump_belief(belief_from_image(image, entropy, noise, seed, weights)))
+        belief = belief_from_image(image, entropy, noise, seed, weights, depth=depth,
+                                   depth_units=depth_units, camera_file=camera_file,
+                                   intrinsics=intrinsics, box_slots=box_slots)
+        write_text(output, dump_belief(belief))
         return
     from lesample.sim.synthetic import SyntheticDetector
 

@@ -62,6 +62,7 @@ class Frame:
     names: tuple[str, ...]
     K: np.ndarray
     T_world_cam: np.ndarray
+    measured: bool = True  # depth was measured (else: each instance at its contact depth)
 
     def mask(self, k: int) -> np.ndarray:
         return self.instances == k

@@ -124,3 +124,76 @@ def _nearest_slot(x: float, y: float, box_slots: int, taken: set[int]) -> int:
     centers = layout.slot_centers(box_slots)
     free = [k for k in range(1, box_slots + 1) if k not in taken]
     return min(free, key=lambda k: np.hypot(centers[k - 1][0] - x, centers[k - 1][1] - y))
+
+
+# --- without depth: supports from image geometry -------------------------------------------
+
+BELOW_GAP = 4  # pixels under an instance's bottom edge where its support shows
+UNDER_SHARE = 0.5  # share of the bottom edge that must rest on the support
+SPAN_MARGIN = 0.12  # a load's columns lie within its support's, widened by this share
+
+
+def _bottom_edge(instances: np.ndarray, k: int, v: np.ndarray, u: np.ndarray):
+    """Per column of instance ``k``: its lowest row, and the first other label below it."""
+    cols = np.unique(u)
+    lowest = np.full(instances.shape[1], -1)
+    np.maximum.at(lowest, u, v)
+    h = instances.shape[0]
+    under = []
+    for c in cols:
+        strip = instances[lowest[c] + 1:min(lowest[c] + 1 + BELOW_GAP, h), c]
+        strip = strip[strip != k]
+        under.append(int(strip[0]) if len(strip) else 0)
+    return cols, lowest[cols], np.array(under, int)
+
+
+def _surrounds(instances: np.ndarray, j: int, v: np.ndarray, u: np.ndarray) -> bool:
+    """Support ``j`` shows left and right of the load's lower rows, or above its top."""
+    rows = v >= np.percentile(v, 60)
+    lo, hi = u[rows].min(), u[rows].max()
+    band = instances[v[rows].min():v[rows].max() + 1]
+    left = np.any(band[:, max(lo - BELOW_GAP, 0):lo] == j)
+    right = np.any(band[:, hi + 1:hi + 1 + BELOW_GAP] == j)
+    above = np.any(instances[max(v.min() - BELOW_GAP, 0):v.min(), lo:hi + 1] == j)
+    return bool((left and right) or above)
+
+
+def image_support(frame: Frame, k: int) -> str | None:
+    """The instance ``k`` rests on, from the image alone: the one under most of its bottom
+    edge, spanning its columns, and either showing around it or as wide as it (a squared-up
+    stack); None for the table or the tote."""
+    v, u = frame.pixels(k)
+    cols, _, under = _bottom_edge(frame.instances, k, v, u)
+    labels, counts = np.unique(under[under > 0], return_counts=True)
+    if not len(labels) or counts.max() < UNDER_SHARE * len(cols):
+        return None
+    j = int(labels[np.argmax(counts)])
+    jv, ju = frame.pixels(j)
+    width = ju.max() - ju.min() + 1
+    margin = SPAN_MARGIN * width
+    if u.min() < ju.min() - margin or u.max() > ju.max() + margin:
+        return None
+    same_width = abs((u.max() - u.min() + 1) - width) <= 0.15 * width
+    return frame.names[j - 1] if (same_width or _surrounds(frame.instances, j, v, u)) else None
+
+
+def image_supports(frame: Frame, objs: list[Seen], box_slots: int) -> dict[str, tuple[str, int | None]]:
+    """``supports`` for a frame without measured depth: stacks from the image, the tote from
+    where each instance's bottom edge meets the table plane (``objs``' points, from the
+    contact depth), one load per support and one object per slot as with depth."""
+    index = {name: k for k, name in enumerate(frame.names, 1)}
+    names = {o.name for o in objs}
+    claims = []
+    for obj in objs:
+        below = image_support(frame, index[obj.name])
+        if below in names:
+            claims.append((len(frame.pixels(index[below])[0]), obj.name, below))
+    result: dict[str, tuple[str, int | None]] = {}
+    carrying: set[str] = set()
+    loads = {o for _, o, _ in claims}
+    for _, obj, below in sorted(claims, reverse=True):
+        if obj not in result and below not in carrying and not (below in loads and
+                                                                 result.get(below, ("",))[0] == obj):
+            result[obj], _ = (below, None), carrying.add(below)
+    rest = supports([o for o in objs if o.name not in result], box_slots)
+    return {**result, **rest}

@@ -1,10 +1,17 @@
-"""The camera-based detector: render the head camera, cut a crop per visible instance, classify
-it with the trained CNN, and place it and find its support from depth.
+"""The camera-based detector: find the instances in the image (``segment``), cut a crop per
+instance, classify it with the trained CNN, and place it and find its support from depth.
 
-It sees only pixels, depth and class-agnostic instance masks: the ids it reports are the
-segmentation's instance ids (stable across looks), and an instance with too few visible pixels
-is not reported at all, so an object hidden under another joins the belief only once it is
-uncovered.
+It sees only pixels, depth (when there is depth) and the camera's parameters. Instances are
+found by the project's segmenter, never taken from the simulator. Their *names* are another
+matter: the ids a belief uses must be the handles the executor acts on. In a simulated world,
+and for our own captures with a sidecar, each found instance takes the id of the item that
+covers most of its pixels (as a robot addresses the object it sees by where it is); a second
+found instance that resolves to the same item is not reported, and one that resolves to none
+is named ``x<k>`` in a capture and not reported in a simulated world (the executor would have
+nothing to act on). These names are not used in scoring the detector (``evaluate`` matches
+by IoU). Without any reference (a plain camera image) instances are ``d1``,
+``d2``, ... in image order. An instance with too few visible pixels is not reported, so an
+object hidden under another joins the belief once it is uncovered.
 """
 
 from __future__ import annotations
@@ -14,12 +21,17 @@ from typing import Any
 import numpy as np
 
 from lesample.core.catalogue import Catalogue, default_catalogue
-from lesample.detector import camera, geometry
+from lesample.detector import camera, geometry, segment
 from lesample.detector.camera import Frame
-from lesample.detector.crops import crops
+from lesample.detector.crops import crops, min_pixels
+from lesample.detector.inputs import Capture
 from lesample.detector.net import load_classifier
 from lesample.errors import FormatError
 from lesample.loop.perception import Detection
+from lesample.sim import layout
+
+NAME_SHARE = 0.5  # a found instance takes an item's id when the item covers this share of it
+UNRESOLVED = "x"  # the id prefix of a found instance that is no item of the reference
 
 
 def capture(world: Any, size: tuple[int, int] | None = None) -> Frame:
@@ -35,9 +47,38 @@ class ImageDetector:
     def __init__(self, catalogue: Catalogue | None = None, weights: str | None = None):
         self.catalogue = catalogue or default_catalogue()
         self.classifier = load_classifier(weights, self.catalogue.names)
+        self.segmenter = self.classifier.segmenter
+        self.weights = weights
+        if self.segmenter is None:
+            raise FormatError("weights hold no segmenter (retrain: lesample train-detector)",
+                              source=str(weights or "shipped weights"))
 
     def detect(self, world: Any) -> list[Detection]:
-        return self.detect_frame(capture(world), world.scene().box_slots)
+        shot = capture(world)
+        seen = Capture(shot.rgb, shot.depth, shot.K, shot.T_world_cam,
+                       world.scene().box_slots, reference=shot)
+        return [d for d in self.detect_capture(seen) if not d.id.startswith(UNRESOLVED)]
+
+    def detect_capture(self, shot: Capture, use_depth: bool = True) -> list[Detection]:
+        """One Detection per instance found in ``shot`` (RGB only when ``use_depth`` is off)."""
+        return self.detect_frame(self.find(shot, use_depth), shot.box_slots)
+
+    def find(self, shot: Capture, use_depth: bool = True) -> Frame:
+        """The frame of ``shot`` with the instances the segmenter finds, and depth: measured
+        (holes filled from the table plane), or from the table plane alone without depth."""
+        depth = shot.depth if use_depth else None
+        height = segment.height_map(np.nan_to_num(depth, nan=0.0), shot.K) \
+            if depth is not None else None
+        found = self.segmenter.segment(shot.rgb, height).instances
+        found = _drop_small(found)
+        names, found = _names(found, shot.reference)
+        if depth is None:
+            depth = contact_depth(found, plane_depth(shot.K, shot.T_world_cam, found.shape))
+        elif not np.all(np.isfinite(depth)):
+            plane = plane_depth(shot.K, shot.T_world_cam, found.shape)
+            depth = np.where(np.isfinite(depth), depth, plane).astype(np.float32)
+        return Frame(shot.rgb, depth, found, names, shot.K, shot.T_world_cam,
+                     measured=shot.depth is not None and use_depth)
 
     def detect_frame(self, frame: Frame, box_slots: int) -> list[Detection]:
         """One Detection per visible instance of ``frame``."""
@@ -48,7 +89,66 @@ class ImageDetector:
                                               np.stack([c.features for c in cuts]))
         index = {name: k for k, name in enumerate(frame.names, 1)}
         seen = [geometry.seen(frame, index[c.name]) for c in cuts]
-        where = geometry.supports(seen, box_slots)
+        where = geometry.supports(seen, box_slots) if frame.measured else \
+            geometry.image_supports(frame, seen, box_slots)
         return [Detection(s.name, tuple(float(v) for v in row), *where[s.name],
                           tuple(round(v, 4) for v in s.center))
                 for s, row in zip(seen, probs)]
+
+
+def _drop_small(found: np.ndarray) -> np.ndarray:
+    """Instances of at least ``min_pixels``, renumbered 1 .. n in order of first pixel."""
+    counts = np.bincount(found.ravel())
+    keep = counts >= max(8, int(1.5e-4 * found.size))
+    keep[0] = False
+    remap = np.zeros(len(counts), np.int32)
+    remap[keep] = np.arange(1, int(keep.sum()) + 1)
+    return remap[found]
+
+
+def _names(found: np.ndarray, reference: Frame | None) -> tuple[tuple[str, ...], np.ndarray]:
+    n = int(found.max())
+    if reference is None:
+        return tuple(f"d{k}" for k in range(1, n + 1)), found
+    pairs = np.bincount(found.ravel() * (len(reference.names) + 1) + reference.instances.ravel(),
+                        minlength=(n + 1) * (len(reference.names) + 1))
+    table = pairs.reshape(n + 1, len(reference.names) + 1)[1:]  # found x reference
+    names, claimed, remap = [], {}, np.zeros(n + 1, np.int32)
+    for k in np.argsort(-table.sum(axis=1), kind="stable"):  # the largest found first
+        best = int(np.argmax(table[k, 1:])) + 1
+        if table[k, best] >= NAME_SHARE * table[k].sum():
+            if best in claimed:
+                continue  # a second piece of an item already reported
+            claimed[best] = k
+            name = reference.names[best - 1]
+        else:
+            name = f"{UNRESOLVED}{k + 1}"
+        names.append(name)
+        remap[k + 1] = len(names)
+    return tuple(names), remap[found]
+
+
+def plane_depth(K: np.ndarray, T_world_cam: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Depth (metres along the optical axis) at which each pixel's ray meets the table top,
+    ``layout.TABLE_TOP_Z`` in the world; far away where it looks above the horizon."""
+    h, w = shape
+    r = T_world_cam[2, :3]  # world z of the camera's axes
+    cols = (r[0] * (np.arange(w) + 0.5 - K[0, 2]) / K[0, 0]).astype(np.float32)
+    rows = (r[1] * (np.arange(h) + 0.5 - K[1, 2]) / K[1, 1] + r[2]).astype(np.float32)
+    world_dz = rows[:, None] + cols[None, :]  # per unit of depth
+    with np.errstate(divide="ignore", invalid="ignore"):
+        z = np.float32(layout.TABLE_TOP_Z - T_world_cam[2, 3]) / world_dz
+    return np.where((z > 0) & np.isfinite(z), z, np.float32(camera.FAR))
+
+
+def contact_depth(found: np.ndarray, plane: np.ndarray) -> np.ndarray:
+    """Without depth: each instance at the depth where its lowest pixels meet the table (the
+    near edge it stands on), the rest at the table plane."""
+    depth = plane.copy()
+    rows = np.arange(found.shape[0])[:, None].repeat(found.shape[1], 1)
+    for k in range(1, int(found.max()) + 1):
+        mask = found == k
+        v = rows[mask]
+        bottom = mask & (rows >= np.percentile(v, 97))
+        depth[mask] = float(np.median(plane[bottom]))
+    return depth
