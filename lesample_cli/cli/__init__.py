@@ -26,6 +26,7 @@ SUBCOMMANDS = {
     "bench": "lesample.cli.bench:bench",
     "report": "lesample.cli.report:report",
     "train-detector": "lesample.cli.train_detector:train_detector",
+    "evaluate-detector": "lesample.cli.evaluate_detector:evaluate_detector",
 }
 
 HELP = {
@@ -38,6 +39,7 @@ HELP = {
     "bench": "The paper's experiment: every method on every task, to a results file.",
     "report": "Results file to a Markdown report with Table I and the figures.",
     "train-detector": "Train the image detector on pybullet renders (reproducible from a seed).",
+    "evaluate-detector": "Score the detector on labelled images: P/R per class, confusion, ECE.",
 }
 
 

@@ -19,16 +19,44 @@ from lesample.cli.common import EXIT_CODES_EPILOG
               help="Training epochs (default: as the shipped weights).")
 @click.option("--workers", type=click.IntRange(1, 16), default=2, show_default=True,
               help="Rendering processes (the result does not depend on it).")
+@click.option("--data", default=None,
+              help="Train the classifier on your labelled images instead: a Pascal VOC folder "
+                   "or a COCO JSON file or folder (starting from --base).")
+@click.option("--classes", "class_map", default=None,
+              help="With --data: class map, YAML/JSON 'label: catalogue class' (null ignores).")
+@click.option("--camera", "camera_file", default=None,
+              help="With --data: camera file of the images (default: the head camera).")
+@click.option("--base", default=None,
+              help="With --data: weights to start from, whose segmenter is kept (default: "
+                   "the shipped ones).")
 def train_detector(seed: int, output: str, scenes: int | None, epochs: int | None,
-                   workers: int) -> None:
-    """Train the detector's classifier on pybullet renders of random grocery clutter.
+                   workers: int, data: str | None, class_map: str | None,
+                   camera_file: str | None, base: str | None) -> None:
+    """Train the detector (instance segmenter and classifier) on pybullet renders of random
+    grocery clutter, or its classifier on your own labelled images (--data).
 
-    With the defaults this reproduces the shipped weights from --seed 0 (about 5 to 10
-    minutes on two CPU cores).
+    With the defaults this reproduces the shipped weights from --seed 0 (about 10 to 20
+    minutes on two shared CPU cores).
 
     Example:  lesample train-detector --seed 0 -o weights.pt
+              lesample train-detector --data my_voc --classes map.yaml -o mine.pt
     """
     from dataclasses import replace
+
+    if data is not None:
+        from lesample.detector.datasets import load_data
+        from lesample.detector.finetune import finetune
+        from lesample.detector.model import ImageDetector
+
+        detector = ImageDetector(weights=base)
+        items = load_data(data, detector.catalogue.names, class_map)
+        classifier = finetune(detector, items, seed=seed, epochs=epochs or 10,
+                              log=lambda line: click.echo(line, err=True), camera_file=camera_file)
+        classifier.save_checked(output)
+        click.echo(f"wrote {output}", err=True)
+        return
+    if class_map or camera_file or base:
+        raise click.UsageError("--classes, --camera and --base go with --data")
 
     from lesample.detector.train import TrainConfig, train
 
