@@ -115,16 +115,18 @@ def test_a_hidden_item_is_not_reported(tmp_path, catalogue):
 
 
 def _state(classifier) -> list[torch.Tensor]:
-    return [t.clone() for t in classifier.net.state_dict().values()]
+    return [t.clone() for t in classifier.net.state_dict().values()] + \
+        [t.clone() for t in classifier.segmenter.net.state_dict().values()]
 
 
 @pytest.mark.slow
 def test_training_is_reproducible_from_its_seed():
-    cfg = TrainConfig(seed=5, train_scenes=8, val_scenes=4, epochs=1, batch=16, workers=1)
-    first, second = train(cfg, log=lambda _: None), train(cfg, log=lambda _: None)
+    small = dict(train_scenes=8, val_scenes=4, epochs=1, batch=16, workers=1, seg_scenes=8,
+                 seg_steps=6, seg_batch=4)
+    first = train(TrainConfig(seed=5, **small), log=lambda _: None)
+    second = train(TrainConfig(seed=5, **small), log=lambda _: None)
     assert all(torch.equal(a, b) for a, b in zip(_state(first), _state(second)))
-    other = train(TrainConfig(seed=6, train_scenes=8, val_scenes=4, epochs=1, batch=16,
-                              workers=1), log=lambda _: None)
+    other = train(TrainConfig(seed=6, **small), log=lambda _: None)
     assert not all(torch.equal(a, b) for a, b in zip(_state(first), _state(other)))
 
 
@@ -171,3 +173,36 @@ def test_one_object_per_support_and_per_slot():
     slots = geometry.supports(boxed, 4)
     assert {s for s, _ in slots.values()} == {"box"}
     assert 1 in {k for _, k in slots.values()} and len({k for _, k in slots.values()}) == 2
+
+
+# --- the segmenter's pieces, on synthetic maps ----------------------------------------------
+
+def test_core_targets_split_touching_instances():
+    from lesample.detector import segment
+
+    truth = np.zeros((64, 96), np.int32)
+    truth[16:48, 8:48], truth[16:48, 48:88] = 1, 2  # two boxes side by side, touching
+    obj, core = segment.targets(truth)
+    assert obj.shape == (16, 24) and core.max() == pytest.approx(1.0)
+    assert core[:, 11:13].max() < segment.CORE  # the seam between them is no core
+    found = segment.instances_from_maps(obj, core, truth.shape, truth > 0)
+    assert found.count == 2
+    for k in (1, 2):
+        labels = np.bincount(found.instances[truth == k])
+        assert labels.argmax() > 0 and labels.max() > 0.9 * (truth == k).sum()
+
+
+def test_the_table_plane_is_fitted_from_depth_alone():
+    from lesample.detector import segment
+
+    client = p.connect(p.DIRECT)
+    try:
+        build_fixtures(client)
+        frame = camera.render(client, {}, camera.head_camera())
+    finally:
+        p.disconnect(client)
+    height = segment.height_map(frame.depth, frame.K)
+    table = camera.world_points(frame, np.ones(frame.depth.shape, bool))[:, 2].reshape(
+        frame.depth.shape)
+    on_table = np.abs(table - layout.TABLE_TOP_Z) < 0.002
+    assert np.median(np.abs(height[on_table])) < 0.003

@@ -25,20 +25,20 @@ from lesample.detector.net import Classifier, CropNet, to_tensors
 from lesample.detector.train_seg import train_segmenter
 
 CHUNK = 100  # scenes per rendering job
-THREADS = 2
+THREADS = 1  # a second thread mostly waits for a core on a shared machine
 
 
 @dataclass(frozen=True)
 class TrainConfig:
     seed: int = 0
-    train_scenes: int = 2000
-    val_scenes: int = 200
+    train_scenes: int = 1500
+    val_scenes: int = 150
     epochs: int = 10
     batch: int = 128
     lr: float = 3e-3
     workers: int = 2
     seg_scenes: int = 1000  # the first of the training scenes also train the segmenter
-    seg_steps: int = 2000
+    seg_steps: int = 1800
     seg_batch: int = 16
     seg_crop: int = 112  # the segmenter trains on square crops of its input, pixels
     seg_lr: float = 4e-3
