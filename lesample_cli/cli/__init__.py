@@ -30,6 +30,7 @@ SUBCOMMANDS = {
     "report": "lesample.cli.report:report",
     "train-detector": "lesample.cli.train_detector:train_detector",
     "scene": "lesample.cli.scene:scene",
+    "evaluate-detector": "lesample.cli.evaluate_detector:evaluate_detector",
 }
 
 HELP = {
@@ -44,6 +45,7 @@ HELP = {
     "report": "Results file to a Markdown report with Table I and the figures.",
     "train-detector": "Train the image detector on pybullet renders (reproducible from a seed).",
     "scene": "Scene files: 'scene generate' writes a random solvable scene (up to 50 items).",
+    "evaluate-detector": "Score the detector on labelled images: P/R per class, confusion, ECE.",
 }
 
 
