@@ -67,11 +67,11 @@ def main() -> None:
     lines = ["| method | iterations | preferred actions | episodes | success (Wilson 95 %) | "
              "items packed | wasted actions | planning s / decision | planning s / episode | "
              "total time (s) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    print("\n".join(lines), flush=True)
     for method, iterations, preferred in configurations():
         lines.append(row(method, iterations, preferred, run(method, iterations, preferred, args)))
-    table = "\n".join(lines)
-    (Path(args.output) / "budgets.md").write_text(table + "\n")
-    print(table)
+        print(lines[-1], flush=True)
+        (Path(args.output) / "budgets.md").write_text("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":
