@@ -12,11 +12,12 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
+import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from lesample.fd_wrapper.process import python_argv, run
+from lesample.fd_wrapper.process import run
 from lesample.errors import (NoPlanError, PDDLError, PlannerError, PlannerNotFound,
                                  PlannerOutOfMemory, PlannerTimeout, UnsolvableError)
 
@@ -111,7 +112,7 @@ def plan(domain: str | os.PathLike, problem: str | os.PathLike, *, search: str |
         args += ["--alias", alias] if alias else []
         args += [str(domain), str(problem)]
         args += [] if alias else ["--search", search or DEFAULT_SEARCH]
-        argv = python_argv(str(driver_path), args)  # its children die with lesample too
+        argv = [sys.executable, str(driver_path), *args]
         done = run(argv, cwd=scratch, time_limit=time_limit)
         output = done.stdout + "\n" + done.stderr
         if done.timed_out:

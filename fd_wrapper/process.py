@@ -3,10 +3,12 @@ command logged, and no child outliving lesample.
 
 A child runs in its own session (a process group of its own), and the whole group is killed
 when its time is up, when the call is interrupted (Ctrl-C, or SIGTERM/SIGHUP turned into an
-exception by ``raise_on_termination``), and at exit. If lesample dies without running any
-of that (SIGKILL), the kernel ends the child: it is started with ``PR_SET_PDEATHSIG``
-(SIGKILL). A Python child that starts children of its own (FD's driver) runs under a small
-guard instead, whose death signal is SIGTERM and whose handler kills its whole group.
+exception by ``raise_on_termination``), and at exit. If lesample dies without running any of
+that (SIGKILL), a reaper ends the groups: a small process started once per lesample process,
+which reads which groups are running from a pipe and, when the pipe closes (lesample has
+exited, however it died), kills those still registered. That costs nothing per call, where a
+``PR_SET_PDEATHSIG`` set in the child (a ``preexec_fn``) makes Python fork instead of vfork:
+4 to 12 ms a call, a plan call's whole budget at 8 items (docs/scale.md).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import shlex
 import signal
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass
 
@@ -29,23 +32,47 @@ PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 _libc = ctypes.CDLL(None, use_errno=True) if sys.platform.startswith("linux") else None
 _live: set[int] = set()  # process groups of the children running now
 
-# Runs a Python script so that its children die with lesample: the guard's death signal is
-# SIGTERM, on which it kills its process group (itself, the script and the script's children).
-GUARD = """\
-import os, runpy, signal, sys
-def end(*_):
-    os.killpg(0, signal.SIGKILL)
-signal.signal(signal.SIGTERM, end)
-if sys.platform.startswith("linux"):
-    import ctypes
-    ctypes.CDLL(None).prctl(1, signal.SIGTERM)
-if os.getppid() != int(sys.argv[1]):
-    end()
-script = sys.argv[2]
-sys.argv = sys.argv[2:]
-sys.path[0] = os.path.dirname(os.path.abspath(script))
-runpy.run_path(script, run_name="__main__")
+# Kills the registered process groups once lesample's end of its stdin closes; ignores the
+# signals a terminal or `timeout` sends, so that it is there to do so.
+REAPER = """import os, signal, sys
+for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+    signal.signal(s, signal.SIG_IGN)
+groups = set()
+for line in sys.stdin:
+    (groups.add if line[0] == "+" else groups.discard)(int(line[1:]))
+for group in groups:
+    try:
+        os.killpg(group, signal.SIGKILL)
+    except OSError:
+        pass
 """
+
+
+class _Reaper:
+    """The reaper of this process (started at the first child; a forked copy of lesample
+    starts its own)."""
+
+    def __init__(self) -> None:
+        self.pid: int | None = None
+        self.proc: subprocess.Popen | None = None
+        self.lock = threading.Lock()
+
+    def tell(self, line: str) -> None:
+        with self.lock:
+            if self.proc is None or self.pid != os.getpid() or self.proc.poll() is not None:
+                self.proc = subprocess.Popen([sys.executable, "-I", "-S", "-c", REAPER],
+                                             stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                                             stderr=subprocess.DEVNULL, text=True,
+                                             start_new_session=True)
+                self.pid = os.getpid()
+            try:
+                self.proc.stdin.write(line + "\n")
+                self.proc.stdin.flush()
+            except OSError:
+                pass
+
+
+_reaper = _Reaper()
 
 
 class Terminated(KeyboardInterrupt):
@@ -99,14 +126,14 @@ class Completed:
         return self.returncode is None
 
 
-def _preexec(megabytes: int | None, parent: int):
-    """In the child, before exec: its death signal, and its memory limit."""
-    limit = None if megabytes is None else megabytes * 1024 * 1024
+def _limit_memory(megabytes: int | None):
+    """In the child, before exec, its memory limit (a preexec_fn: only when one is asked for)."""
+    if megabytes is None:
+        return None
+    limit = megabytes * 1024 * 1024
 
     def apply() -> None:
-        die_with_parent(signal.SIGKILL, parent)
-        if limit is not None:
-            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
     return apply
 
@@ -116,7 +143,9 @@ def _kill_tree(proc: subprocess.Popen) -> None:
         os.killpg(proc.pid, signal.SIGKILL)
     except ProcessLookupError:
         pass
-    _live.discard(proc.pid)
+    if proc.pid in _live:
+        _live.discard(proc.pid)
+        _reaper.tell(f"-{proc.pid}")
 
 
 @atexit.register
@@ -129,11 +158,6 @@ def _kill_all() -> None:
     _live.clear()
 
 
-def python_argv(script: str, args: list[str]) -> list[str]:
-    """The command that runs the Python ``script`` with ``args`` under the guard."""
-    return [sys.executable, "-c", GUARD, str(os.getpid()), script, *args]
-
-
 def run(argv: list[str], *, cwd: str | None = None, time_limit: float | None = None,
         memory_limit_mb: int | None = None, stdin: str | None = None) -> Completed:
     """Run ``argv``; never raises for the child's own failure, only reports it."""
@@ -143,8 +167,9 @@ def run(argv: list[str], *, cwd: str | None = None, time_limit: float | None = N
     proc = subprocess.Popen(argv, cwd=cwd, stdin=subprocess.PIPE if stdin is not None else
                             subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True,
-                            preexec_fn=_preexec(memory_limit_mb, os.getpid()))
+                            preexec_fn=_limit_memory(memory_limit_mb))
     _live.add(proc.pid)
+    _reaper.tell(f"+{proc.pid}")
     try:
         out, err = proc.communicate(stdin, timeout=time_limit)
         code: int | None = proc.returncode
