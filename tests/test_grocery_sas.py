@@ -86,3 +86,18 @@ def test_a_light_item_goes_on_the_top_of_the_stack_it_was_packed_on():
     assert [str(a) for a in actions] == ["(pack-light c b)"]
     with pytest.raises(ValueError):
         sas.plan(graph, ["(pack-light c @1)"])
+
+
+def test_the_lower_bound_is_the_optimal_length_on_random_states(catalogue, tmp_path):
+    """plan_length_bound never exceeds A*'s optimal length, and meets it on most states."""
+    from lesample.domains.grocery import plan_length_bound
+
+    met = 0
+    for seed in range(100, 130):
+        graph, hypothesis = random_state(catalogue, seed, items=5 + seed % 4, slots=2 + seed % 3)
+        heavy = {o: c in catalogue.heavy_classes for o, c in hypothesis.items()}
+        optimal = len(direct(graph, hypothesis, catalogue, OPTIMAL))
+        bound = plan_length_bound(graph, heavy)
+        assert bound <= optimal, (seed, bound, optimal)
+        met += bound == optimal
+    assert met >= 20

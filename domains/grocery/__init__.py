@@ -9,7 +9,8 @@ from importlib.resources import files
 from pathlib import Path
 
 from lesample.domains.grocery.feasibility import (feasible, hypothesis_feasible,
-                                                  most_probable_feasible, sample_feasible)
+                                                  most_probable_feasible, plan_length_bound,
+                                                  sample_feasible)
 from lesample.domains.grocery.pddl import HYPOTHESIS_TAG, NAME, problem_pddl, read_hypothesis
 from lesample.domains.grocery.semantics import (ARITY, PICKS, PLACES, Action, apply,
                                                 arrangement_errors, goal_reached, slot_name,
@@ -21,5 +22,5 @@ CATALOGUE_YAML = Path(str(files(__name__) / "catalogue.yaml"))
 __all__ = ["ARITY", "CATALOGUE_YAML", "DOMAIN_PDDL", "HYPOTHESIS_TAG", "NAME", "PICKS", "PLACES",
            "Action", "apply", "arrangement_errors", "feasible", "goal_reached",
            "hypothesis_feasible", "most_probable_feasible", "problem_pddl", "read_hypothesis",
-           "sample_feasible",
+           "plan_length_bound", "sample_feasible",
            "slot_name", "slot_number", "violation"]

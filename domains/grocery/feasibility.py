@@ -125,3 +125,32 @@ def _within(dist: np.ndarray, lo: int, hi: int) -> float:
     """P(lo <= K <= hi) for K distributed as ``dist`` (indices 0..len-1)."""
     lo, hi = max(lo, 0), min(hi, len(dist) - 1)
     return float(dist[lo:hi + 1].sum()) if lo <= hi else 0.0
+
+
+def plan_length_bound(graph: SceneGraph, heavy: Mapping[str, bool]) -> int:
+    """A lower bound on the length of any plan to the goal: a pick and a place for every
+    unpacked item (no pick for the one in the hand), plus a put-down and a second pick for
+    every light item that must leave the hand before anything is packed. When the box is
+    empty the first pack is of a heavy item, the topmost heavy item of some stack, so every
+    light item above it, and a light item already in the hand, must be put down first.
+    """
+    unpacked = [o for o in graph.objects if not graph.is_packed(o)]
+    held = graph.held
+    bound = 2 * len(unpacked) - (1 if held in unpacked else 0)
+    if any(graph.is_packed(o) for o in graph.objects) or (held is not None and heavy[held]):
+        return bound
+    forced = 1 if held is not None else 0
+    costs = [_lights_above_top_heavy(graph, base, heavy) for base in graph.objects
+             if graph.support[base] in ("table", "box")]
+    costs = [c for c in costs if c is not None]
+    return bound + 2 * (forced + (min(costs) if costs else 0))
+
+
+def _lights_above_top_heavy(graph: SceneGraph, base: str, heavy: Mapping[str, bool]) -> int | None:
+    """In the stack standing on ``base``: how many items rest above its topmost heavy item
+    (None when the stack has no heavy item)."""
+    chain = [base]
+    while (above := graph.above(chain[-1])) is not None:
+        chain.append(above)
+    tops = [k for k, obj in enumerate(chain) if heavy[obj]]
+    return None if not tops else len(chain) - 1 - tops[-1]
