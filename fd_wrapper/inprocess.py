@@ -13,9 +13,12 @@ same; ``plan_inprocess`` takes ``plan``'s arguments and returns its PlanResult. 
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import io
+import itertools
 import os
+import shutil
 import sys
 import tempfile
 import time
@@ -95,18 +98,35 @@ def search_sas(sas: str, *, search: str | None = None, time_limit: float | None 
     """Fast Downward's search binary on a SAS+ task given as text (on its stdin); the plan's
     steps as the task names its operators. ``time_limit`` bounds the whole process tree."""
     start = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="lesample-fd-") as scratch:
-        argv = [str(_bin_dir() / "downward"), "--search", search or DEFAULT_SEARCH,
-                "--internal-plan-file", "sas_plan"]
-        done = run(argv, cwd=scratch, time_limit=time_limit, stdin=sas)
+    scratch = _scratch()
+    name = f"plan-{next(_counter)}"
+    argv = [str(_bin_dir() / "downward"), "--search", search or DEFAULT_SEARCH,
+            "--internal-plan-file", name]
+    try:
+        done = run(argv, cwd=str(scratch), time_limit=time_limit, stdin=sas)
         output = done.stdout + "\n" + done.stderr
         if done.timed_out:
             raise PlannerTimeout(f"no plan within the time limit of {time_limit:.3g} s",
                                  source=source)
-        plan_files = sorted(Path(scratch).glob("sas_plan*"))
+        plan_files = sorted(scratch.glob(f"{name}*"))  # an anytime search numbers its plans
         if done.returncode in FD_PLAN_FOUND and plan_files:
             text = plan_files[-1].read_text()
             return PlanResult(tuple(read_plan(text, str(plan_files[-1]))), _cost(text),
                               time.perf_counter() - start, _search_time(output), tuple(argv))
+    finally:
+        for path in scratch.glob(f"{name}*"):
+            path.unlink(missing_ok=True)
     _raise_for(done.returncode, output, Path(source), time_limit, None)
     raise AssertionError("unreachable")
+
+
+_counter = itertools.count()
+
+
+@cache
+def _scratch() -> Path:
+    """One working directory for this process's searches (removed at exit): making and
+    removing a directory per call cost ~5 ms here, as much as the search at 8 items."""
+    path = Path(tempfile.mkdtemp(prefix="lesample-fd-"))
+    atexit.register(shutil.rmtree, path, True)
+    return path

@@ -61,7 +61,7 @@ class TaskPlanner:
     log: list[PlanCall] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        self._scratch = tempfile.TemporaryDirectory(prefix="lesample-plan-")
+        self._scratch: tempfile.TemporaryDirectory | None = None  # for PDDL problems, if any
         self.domain = self.options.domain or str(grocery.DOMAIN_PDDL)
         if self.options.translator not in TRANSLATORS:
             raise ValueError(f"unknown translator {self.options.translator!r}")
@@ -105,6 +105,8 @@ class TaskPlanner:
         return actions
 
     def _solve_pddl(self, graph, hypothesis, limit):
+        if self._scratch is None:
+            self._scratch = tempfile.TemporaryDirectory(prefix="lesample-plan-")
         path = Path(self._scratch.name) / f"problem{self.calls}.pddl"
         path.write_text(self.problem(graph, hypothesis))
         written = time.perf_counter()
@@ -122,4 +124,5 @@ class TaskPlanner:
         self.log.append(PlanCall(seconds, written - start, search, actions, outcome))
 
     def close(self) -> None:
-        self._scratch.cleanup()
+        if self._scratch is not None:
+            self._scratch.cleanup()
