@@ -103,6 +103,7 @@ def summary_table(record: dict[str, Any]) -> Table:
             ("items packed", f"{r['items_packed']} / {r['items_total']}"),
             ("mistakes (Validate false)", r["mistakes"]), ("actions", r["actions"]),
             ("failed actions", r["failed_actions"]), ("plan calls", r["plan_calls"]),
+            ("failed decisions (out of time)", r.get("failed_decisions", 0)),
             ("planning time (s)", f"{r['planning_time']:.3f}"),
             ("motion planning (s)", f"{r['motion_time']:.3f}"),
             ("robot time (s, simulated)", f"{r['robot_time']:.1f}"),

@@ -63,6 +63,7 @@ class EpisodeResult:
     arrangement_errors: list[str] = field(default_factory=list)
     trace: list[dict[str, Any]] = field(default_factory=list)
     plan_call_times: list[float] = field(default_factory=list)  # wall seconds of each call
+    plan_call_cpu: list[float] = field(default_factory=list)  # its CPU seconds, planner's too
 
     @property
     def time_per_action(self) -> float:

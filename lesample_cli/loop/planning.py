@@ -12,6 +12,7 @@ keeps each call's timings.
 from __future__ import annotations
 
 import os
+import resource
 import tempfile
 import time
 from dataclasses import dataclass, field
@@ -42,13 +43,21 @@ class PlannerOptions:
 
 @dataclass(frozen=True)
 class PlanCall:
-    """One call's timings: ``seconds`` in all, ``write`` writing the task, ``search`` as FD's
-    search reports it (None when it did not finish)."""
+    """One call's timings: ``seconds`` in all (wall), ``cpu`` the CPU seconds it used (this
+    process and the planner's), ``write`` writing the task, ``search`` as FD's search reports
+    it (None when it did not finish)."""
     seconds: float
+    cpu: float
     write: float
     search: float | None
     actions: int | None  # None: no plan (unsolvable, timed out, ...)
     outcome: str = "plan"  # or the error's class name
+
+
+def cpu_seconds() -> float:
+    """CPU time of this process and of its children that have ended."""
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + children.ru_utime + children.ru_stime
 
 
 @dataclass
@@ -80,7 +89,7 @@ class TaskPlanner:
         """A plan to the goal if the world were as ``hypothesis`` says; raises
         UnsolvableError, PlannerTimeout (the call's limit or the deadline) and the other
         planner errors."""
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), cpu_seconds()
         self.calls += 1
         limit = self.deadline.limit(self.options.time_limit)
         written, search = start, None
@@ -99,9 +108,9 @@ class TaskPlanner:
                 actions = [Action.parse(a) for a in result.actions]
             search = result.search_time
         except LesampleError as err:
-            self._record(start, written, search, None, type(err).__name__)
+            self._record(start, cpu, written, search, None, type(err).__name__)
             raise
-        self._record(start, written, search, len(actions))
+        self._record(start, cpu, written, search, len(actions))
         return actions
 
     def _solve_pddl(self, graph, hypothesis, limit):
@@ -117,11 +126,12 @@ class TaskPlanner:
         finally:
             path.unlink(missing_ok=True)
 
-    def _record(self, start: float, written: float, search: float | None,
+    def _record(self, start: float, cpu: float, written: float, search: float | None,
                 actions: int | None, outcome: str = "plan") -> None:
         seconds = time.perf_counter() - start
         self.seconds += seconds
-        self.log.append(PlanCall(seconds, written - start, search, actions, outcome))
+        self.log.append(PlanCall(seconds, cpu_seconds() - cpu, written - start, search, actions,
+                                 outcome))
 
     def close(self) -> None:
         if self._scratch is not None:

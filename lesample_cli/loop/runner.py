@@ -57,6 +57,7 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> dict[st
                           max_failures=config.max_failures, deadline=planner.deadline)
         result = episode.run(lambda: planner.calls)
         result.plan_call_times = [round(call.seconds, 5) for call in planner.log]
+        result.plan_call_cpu = [round(call.cpu, 5) for call in planner.log]
     finally:
         planner.close()
         world.close()
