@@ -117,3 +117,22 @@ def test_out_of_range_is_one_line_and_no_file(tmp_path, args, fragment):
     done = run_cli("scene", "generate", *args, "-o", out)
     one_line_error(done, errors.USAGE, fragment)
     assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_the_readmes_scale_example_runs(tmp_path):
+    """The README's block with 'lesample scene generate' runs as written."""
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from tests.conftest import ROOT
+
+    blocks = re.findall(r"```sh\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
+    block = [b for b in blocks if "lesample scene generate" in b][0]
+    script = block.replace("lesample ", f"{sys.executable} -m lesample ")
+    done = subprocess.run(["bash", "-c", f"set -e\n{script}"], cwd=tmp_path,
+                          capture_output=True, text=True,
+                          env={"PATH": f"{Path(sys.executable).parent}:/usr/bin:/bin"})
+    assert done.returncode == 0, done.stderr
+    assert "success" in done.stdout and "yes" in done.stdout

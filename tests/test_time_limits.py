@@ -33,7 +33,8 @@ def test_a_plan_call_past_its_limit_is_a_failed_decision(tmp_path):
     failed = [s for s in result["trace"] if s.get("decision") == "failed"]
     assert len(failed) == result["failed_decisions"] == 3
     assert all(s["exit_code"] == 20 and "time limit" in s["error"] for s in failed)
-    assert result["stop_reason"].startswith("stuck: 3") and not result["success"]
+    assert result["stop_reason"].startswith("stuck: 3 decisions ran out of time in a row")
+    assert not result["success"]
     assert all(0.25 < t < 1.5 for t in result["plan_call_times"])
     time.sleep(0.2)
     assert downward_processes("bound=987651") == []
@@ -61,7 +62,8 @@ def test_loop_reports_a_planner_timeout_in_its_run_record(tmp_path):
     record = json.loads(out.read_text())
     assert record["config"]["planner"]["time_limit"] == 0.3
     assert record["result"]["failed_decisions"] == 5
-    assert "planner time limit" in done.stdout or "time limit" in done.stdout
+    assert "time limit" in record["result"]["stop_reason"]
+    assert "failed decisions" in done.stdout
     assert downward_processes("bound=987651") == []
 
 

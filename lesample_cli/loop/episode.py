@@ -135,7 +135,9 @@ class Episode:
         if self._left() <= 0:
             return "timeout"
         if self._failures_in_row >= self.max_failures:
-            return f"stuck: {self._failures_in_row} actions failed in a row ({self._last_failure})"
+            what = "decisions ran out of time" if self._last_failure.startswith("decision") \
+                else "actions failed"
+            return f"stuck: {self._failures_in_row} {what} in a row ({self._last_failure})"
         return None
 
     def _observe(self, belief: Belief, obs: Observation) -> Belief:
