@@ -156,7 +156,9 @@ def candidates(scene, tmp: Path) -> dict:
         optimal = search == fd_wrapper.planner.OPTIMAL_SEARCH
         if optimal and len(scene.items) > OPTIMAL_UP_TO:
             continue
-        out[name] = downward(task, search, OPTIMAL_LIMIT if optimal else 60.0)
+        runs = [downward(task, search, OPTIMAL_LIMIT if optimal else 60.0) for _ in range(3)]
+        out[name] = {**runs[0], "wall": med([r["wall"] for r in runs]),
+                     "fd_total": med([r["fd_total"] for r in runs if r["fd_total"]])}
     if len(scene.items) <= TRANSLATED_UP_TO:
         problem = tmp / "p.pddl"
         problem.write_text(problem_pddl(scene.graph, scene.classes, catalogue.heavy_classes))
@@ -259,8 +261,11 @@ def report(data: dict) -> str:
                      f"{ms(b['downward'])} ({ms(b['downward_min'])}) | {ms(b['loop'])} "
                      f"({ms(b['loop_min'])}) | {ms(b['translate'])} | {ms(b['driver'])} |")
     lines += ["", "## Candidate searches on the direct SAS+ task (median over scenes)", "",
-              "| items | search | downward wall, ms | plan length | lower bound |",
-              "|---|---|---|---|---|"]
+              "Each search 3 times per scene; *wall*: the search binary from start to exit; "
+              "*FD total*: its own 'Total time' (reading the task, setting up, landmarks, "
+              "search), which the machine's load inflates less.", "",
+              "| items | search | downward wall, ms | FD total, ms | plan length | lower bound |",
+              "|---|---|---|---|---|---|"]
     for n, rows in data["candidates"].items():
         for name in [*SEARCHES, TRANSLATED]:
             runs = [r[name] for r in rows if name in r]
@@ -268,9 +273,10 @@ def report(data: dict) -> str:
                 continue
             done = [r for r in runs if not r["timed_out"]]
             wall = med([r["wall"] for r in done])
+            total = med([r["fd_total"] for r in done if r["fd_total"]])
             lengths = "/".join(str(r["length"]) if not r["timed_out"] else "timeout" for r in runs)
             lines.append(f"| {n} | {name} | {ms(wall) if done else f'> {OPTIMAL_LIMIT:g} s'} "
-                         f"| {lengths} | {'/'.join(str(r['bound']) for r in rows)} |")
+                         f"| {ms(total)} | {lengths} | {'/'.join(str(r['bound']) for r in rows)} |")
     lines += ["", f"## Episodes (H = {data['entropy']}, {data['runs']} seeds x "
               f"{data['scenes']} scenes per size, timeout {TIMEOUT:g} s)", "",
               "*plan call*: wall ms of a method's call to Fast Downward (median / p90 over every "

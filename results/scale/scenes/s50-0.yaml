@@ -1,0 +1,55 @@
+format: "lesample-scene"
+version: 1
+name: "generated-50-5000"
+box: {"slots": 9, "grid": [3, 3]}
+items:
+  - {"id": "o1", "class": "gelatin_box", "support": "table", "xy": [-0.15, -0.6225]}
+  - {"id": "o2", "class": "sugar_box", "support": "table", "xy": [-0.15, 0.3975]}
+  - {"id": "o3", "class": "potted_meat_can", "support": "o2"}
+  - {"id": "o4", "class": "tuna_fish_can", "support": "o3"}
+  - {"id": "o5", "class": "cracker_box", "support": "table", "xy": [-0.15, -0.5475]}
+  - {"id": "o6", "class": "tuna_fish_can", "support": "table", "xy": [-0.15, 0.4725]}
+  - {"id": "o7", "class": "potted_meat_can", "support": "table", "xy": [-0.15, -0.4725]}
+  - {"id": "o8", "class": "potted_meat_can", "support": "o7"}
+  - {"id": "o9", "class": "gelatin_box", "support": "table", "xy": [-0.15, 0.5475]}
+  - {"id": "o10", "class": "pudding_box", "support": "o9"}
+  - {"id": "o11", "class": "potted_meat_can", "support": "o10"}
+  - {"id": "o12", "class": "potted_meat_can", "support": "table", "xy": [-0.15, -0.3975]}
+  - {"id": "o13", "class": "tuna_fish_can", "support": "table", "xy": [-0.15, 0.6225]}
+  - {"id": "o14", "class": "tuna_fish_can", "support": "o13"}
+  - {"id": "o15", "class": "tuna_fish_can", "support": "o14"}
+  - {"id": "o16", "class": "master_chef_can", "support": "table", "xy": [-0.05, -0.6225]}
+  - {"id": "o17", "class": "pudding_box", "support": "o16"}
+  - {"id": "o18", "class": "tuna_fish_can", "support": "o17"}
+  - {"id": "o19", "class": "potted_meat_can", "support": "table", "xy": [-0.05, 0.3975]}
+  - {"id": "o20", "class": "gelatin_box", "support": "table", "xy": [-0.05, -0.5475]}
+  - {"id": "o21", "class": "gelatin_box", "support": "table", "xy": [-0.05, 0.4725]}
+  - {"id": "o22", "class": "cracker_box", "support": "table", "xy": [-0.05, -0.4725]}
+  - {"id": "o23", "class": "tuna_fish_can", "support": "o22"}
+  - {"id": "o24", "class": "potted_meat_can", "support": "table", "xy": [-0.05, 0.5475]}
+  - {"id": "o25", "class": "potted_meat_can", "support": "o24"}
+  - {"id": "o26", "class": "gelatin_box", "support": "table", "xy": [-0.05, -0.3975]}
+  - {"id": "o27", "class": "sugar_box", "support": "o26"}
+  - {"id": "o28", "class": "gelatin_box", "support": "o27"}
+  - {"id": "o29", "class": "gelatin_box", "support": "table", "xy": [-0.05, 0.6225]}
+  - {"id": "o30", "class": "pudding_box", "support": "o29"}
+  - {"id": "o31", "class": "pudding_box", "support": "o30"}
+  - {"id": "o32", "class": "gelatin_box", "support": "table", "xy": [0.05, -0.6225]}
+  - {"id": "o33", "class": "gelatin_box", "support": "o32"}
+  - {"id": "o34", "class": "pudding_box", "support": "o33"}
+  - {"id": "o35", "class": "master_chef_can", "support": "table", "xy": [0.05, 0.3975]}
+  - {"id": "o36", "class": "potted_meat_can", "support": "table", "xy": [0.05, -0.5475]}
+  - {"id": "o37", "class": "master_chef_can", "support": "table", "xy": [0.05, 0.4725]}
+  - {"id": "o38", "class": "cracker_box", "support": "o37"}
+  - {"id": "o39", "class": "pudding_box", "support": "table", "xy": [0.05, -0.4725]}
+  - {"id": "o40", "class": "pudding_box", "support": "o39"}
+  - {"id": "o41", "class": "potted_meat_can", "support": "table", "xy": [0.05, 0.5475]}
+  - {"id": "o42", "class": "pudding_box", "support": "table", "xy": [0.05, -0.3975]}
+  - {"id": "o43", "class": "mustard_bottle", "support": "table", "xy": [0.05, 0.6225]}
+  - {"id": "o44", "class": "gelatin_box", "support": "o43"}
+  - {"id": "o45", "class": "gelatin_box", "support": "table", "xy": [0.15, -0.6225]}
+  - {"id": "o46", "class": "tuna_fish_can", "support": "o45"}
+  - {"id": "o47", "class": "potted_meat_can", "support": "o46"}
+  - {"id": "o48", "class": "gelatin_box", "support": "table", "xy": [0.15, 0.3975]}
+  - {"id": "o49", "class": "tuna_fish_can", "support": "o48"}
+  - {"id": "o50", "class": "gelatin_box", "support": "o49"}

@@ -1,0 +1,55 @@
+format: "lesample-scene"
+version: 1
+name: "generated-50-5001"
+box: {"slots": 9, "grid": [3, 3]}
+items:
+  - {"id": "o1", "class": "cracker_box", "support": "table", "xy": [-0.15, -0.6225]}
+  - {"id": "o2", "class": "mustard_bottle", "support": "table", "xy": [-0.15, 0.3975]}
+  - {"id": "o3", "class": "pudding_box", "support": "o2"}
+  - {"id": "o4", "class": "pudding_box", "support": "table", "xy": [-0.15, -0.5475]}
+  - {"id": "o5", "class": "gelatin_box", "support": "o4"}
+  - {"id": "o6", "class": "gelatin_box", "support": "table", "xy": [-0.15, 0.4725]}
+  - {"id": "o7", "class": "pudding_box", "support": "table", "xy": [-0.15, -0.4725]}
+  - {"id": "o8", "class": "pudding_box", "support": "o7"}
+  - {"id": "o9", "class": "gelatin_box", "support": "o8"}
+  - {"id": "o10", "class": "pudding_box", "support": "table", "xy": [-0.15, 0.5475]}
+  - {"id": "o11", "class": "potted_meat_can", "support": "table", "xy": [-0.15, -0.3975]}
+  - {"id": "o12", "class": "potted_meat_can", "support": "o11"}
+  - {"id": "o13", "class": "potted_meat_can", "support": "table", "xy": [-0.15, 0.6225]}
+  - {"id": "o14", "class": "tuna_fish_can", "support": "table", "xy": [-0.05, -0.6225]}
+  - {"id": "o15", "class": "tuna_fish_can", "support": "o14"}
+  - {"id": "o16", "class": "pudding_box", "support": "table", "xy": [-0.05, 0.3975]}
+  - {"id": "o17", "class": "potted_meat_can", "support": "table", "xy": [-0.05, -0.5475]}
+  - {"id": "o18", "class": "gelatin_box", "support": "table", "xy": [-0.05, 0.4725]}
+  - {"id": "o19", "class": "gelatin_box", "support": "o18"}
+  - {"id": "o20", "class": "pudding_box", "support": "table", "xy": [-0.05, -0.4725]}
+  - {"id": "o21", "class": "gelatin_box", "support": "table", "xy": [-0.05, 0.5475]}
+  - {"id": "o22", "class": "gelatin_box", "support": "o21"}
+  - {"id": "o23", "class": "potted_meat_can", "support": "o22"}
+  - {"id": "o24", "class": "gelatin_box", "support": "table", "xy": [-0.05, -0.3975]}
+  - {"id": "o25", "class": "tuna_fish_can", "support": "o24"}
+  - {"id": "o26", "class": "pudding_box", "support": "table", "xy": [-0.05, 0.6225]}
+  - {"id": "o27", "class": "potted_meat_can", "support": "o26"}
+  - {"id": "o28", "class": "cracker_box", "support": "o27"}
+  - {"id": "o29", "class": "mustard_bottle", "support": "table", "xy": [0.05, -0.6225]}
+  - {"id": "o30", "class": "potted_meat_can", "support": "o29"}
+  - {"id": "o31", "class": "pudding_box", "support": "o30"}
+  - {"id": "o32", "class": "tuna_fish_can", "support": "table", "xy": [0.05, 0.3975]}
+  - {"id": "o33", "class": "mustard_bottle", "support": "o32"}
+  - {"id": "o34", "class": "mustard_bottle", "support": "o33"}
+  - {"id": "o35", "class": "sugar_box", "support": "table", "xy": [0.05, -0.5475]}
+  - {"id": "o36", "class": "potted_meat_can", "support": "o35"}
+  - {"id": "o37", "class": "potted_meat_can", "support": "table", "xy": [0.05, 0.4725]}
+  - {"id": "o38", "class": "cracker_box", "support": "table", "xy": [0.05, -0.4725]}
+  - {"id": "o39", "class": "tuna_fish_can", "support": "o38"}
+  - {"id": "o40", "class": "potted_meat_can", "support": "o39"}
+  - {"id": "o41", "class": "pudding_box", "support": "table", "xy": [0.05, 0.5475]}
+  - {"id": "o42", "class": "gelatin_box", "support": "o41"}
+  - {"id": "o43", "class": "pudding_box", "support": "o42"}
+  - {"id": "o44", "class": "tuna_fish_can", "support": "table", "xy": [0.05, -0.3975]}
+  - {"id": "o45", "class": "pudding_box", "support": "table", "xy": [0.05, 0.6225]}
+  - {"id": "o46", "class": "tuna_fish_can", "support": "table", "xy": [0.15, -0.6225]}
+  - {"id": "o47", "class": "gelatin_box", "support": "o46"}
+  - {"id": "o48", "class": "potted_meat_can", "support": "table", "xy": [0.15, 0.3975]}
+  - {"id": "o49", "class": "pudding_box", "support": "o48"}
+  - {"id": "o50", "class": "mustard_bottle", "support": "table", "xy": [0.15, -0.5475]}

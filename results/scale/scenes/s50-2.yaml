@@ -1,0 +1,55 @@
+format: "lesample-scene"
+version: 1
+name: "generated-50-5002"
+box: {"slots": 9, "grid": [3, 3]}
+items:
+  - {"id": "o1", "class": "gelatin_box", "support": "table", "xy": [-0.15, -0.61]}
+  - {"id": "o2", "class": "potted_meat_can", "support": "o1"}
+  - {"id": "o3", "class": "pudding_box", "support": "table", "xy": [-0.15, 0.41]}
+  - {"id": "o4", "class": "master_chef_can", "support": "o3"}
+  - {"id": "o5", "class": "tuna_fish_can", "support": "table", "xy": [-0.15, -0.51]}
+  - {"id": "o6", "class": "pudding_box", "support": "o5"}
+  - {"id": "o7", "class": "sugar_box", "support": "table", "xy": [-0.15, 0.51]}
+  - {"id": "o8", "class": "pudding_box", "support": "o7"}
+  - {"id": "o9", "class": "gelatin_box", "support": "o8"}
+  - {"id": "o10", "class": "potted_meat_can", "support": "table", "xy": [-0.15, -0.41]}
+  - {"id": "o11", "class": "tuna_fish_can", "support": "o10"}
+  - {"id": "o12", "class": "pudding_box", "support": "o11"}
+  - {"id": "o13", "class": "pudding_box", "support": "table", "xy": [-0.15, 0.61]}
+  - {"id": "o14", "class": "pudding_box", "support": "o13"}
+  - {"id": "o15", "class": "gelatin_box", "support": "o14"}
+  - {"id": "o16", "class": "tuna_fish_can", "support": "table", "xy": [-0.05, -0.61]}
+  - {"id": "o17", "class": "pudding_box", "support": "o16"}
+  - {"id": "o18", "class": "pudding_box", "support": "o17"}
+  - {"id": "o19", "class": "tuna_fish_can", "support": "table", "xy": [-0.05, 0.41]}
+  - {"id": "o20", "class": "sugar_box", "support": "table", "xy": [-0.05, -0.51]}
+  - {"id": "o21", "class": "tuna_fish_can", "support": "o20"}
+  - {"id": "o22", "class": "potted_meat_can", "support": "o21"}
+  - {"id": "o23", "class": "potted_meat_can", "support": "table", "xy": [-0.05, 0.51]}
+  - {"id": "o24", "class": "tuna_fish_can", "support": "o23"}
+  - {"id": "o25", "class": "pudding_box", "support": "table", "xy": [-0.05, -0.41]}
+  - {"id": "o26", "class": "cracker_box", "support": "table", "xy": [-0.05, 0.61]}
+  - {"id": "o27", "class": "tuna_fish_can", "support": "o26"}
+  - {"id": "o28", "class": "potted_meat_can", "support": "o27"}
+  - {"id": "o29", "class": "tuna_fish_can", "support": "table", "xy": [0.05, -0.61]}
+  - {"id": "o30", "class": "potted_meat_can", "support": "o29"}
+  - {"id": "o31", "class": "potted_meat_can", "support": "o30"}
+  - {"id": "o32", "class": "potted_meat_can", "support": "table", "xy": [0.05, 0.41]}
+  - {"id": "o33", "class": "gelatin_box", "support": "o32"}
+  - {"id": "o34", "class": "tuna_fish_can", "support": "o33"}
+  - {"id": "o35", "class": "master_chef_can", "support": "table", "xy": [0.05, -0.51]}
+  - {"id": "o36", "class": "mustard_bottle", "support": "table", "xy": [0.05, 0.51]}
+  - {"id": "o37", "class": "pudding_box", "support": "table", "xy": [0.05, -0.41]}
+  - {"id": "o38", "class": "pudding_box", "support": "o37"}
+  - {"id": "o39", "class": "potted_meat_can", "support": "o38"}
+  - {"id": "o40", "class": "master_chef_can", "support": "table", "xy": [0.05, 0.61]}
+  - {"id": "o41", "class": "cracker_box", "support": "o40"}
+  - {"id": "o42", "class": "pudding_box", "support": "table", "xy": [0.15, -0.61]}
+  - {"id": "o43", "class": "gelatin_box", "support": "o42"}
+  - {"id": "o44", "class": "sugar_box", "support": "table", "xy": [0.15, 0.41]}
+  - {"id": "o45", "class": "pudding_box", "support": "o44"}
+  - {"id": "o46", "class": "tuna_fish_can", "support": "table", "xy": [0.15, -0.51]}
+  - {"id": "o47", "class": "gelatin_box", "support": "table", "xy": [0.15, 0.51]}
+  - {"id": "o48", "class": "potted_meat_can", "support": "o47"}
+  - {"id": "o49", "class": "pudding_box", "support": "o48"}
+  - {"id": "o50", "class": "potted_meat_can", "support": "table", "xy": [0.15, -0.41]}

@@ -1,0 +1,13 @@
+format: "lesample-scene"
+version: 1
+name: "generated-8-802"
+box: {"slots": 4, "grid": [1, 4]}
+items:
+  - {"id": "o1", "class": "mustard_bottle", "support": "table", "xy": [0.0, -0.585]}
+  - {"id": "o2", "class": "tuna_fish_can", "support": "o1"}
+  - {"id": "o3", "class": "master_chef_can", "support": "o2"}
+  - {"id": "o4", "class": "pudding_box", "support": "table", "xy": [0.0, 0.435]}
+  - {"id": "o5", "class": "tuna_fish_can", "support": "o4"}
+  - {"id": "o6", "class": "sugar_box", "support": "table", "xy": [0.0, -0.435]}
+  - {"id": "o7", "class": "master_chef_can", "support": "table", "xy": [0.0, 0.585]}
+  - {"id": "o8", "class": "pudding_box", "support": "o7"}
