@@ -23,8 +23,10 @@ import argparse
 import json
 import math
 import re
+import shutil
 import statistics
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -318,10 +320,11 @@ def main() -> None:
     data = {"command": "python bench/scale.py " + " ".join(sys.argv[1:]),
             "machine": machine(), "entropy": args.entropy, "runs": args.runs,
             "scenes": args.scenes, "breakdown": {}, "candidates": {}, "episodes": {}}
+    scratch = Path(tempfile.mkdtemp(prefix="lesample-scale-"))
     for n in sizes:
         log(f"{n} items: one call, the candidate searches")
-        data["breakdown"][n] = breakdown(made[n][0][0], out)
-        data["candidates"][n] = [candidates(scene, out) for scene, _ in made[n]]
+        data["breakdown"][n] = breakdown(made[n][0][0], scratch)
+        data["candidates"][n] = [candidates(scene, scratch) for scene, _ in made[n]]
         data["episodes"][n] = {}
         for m in args.methods.split(","):
             log(f"{n} items: {m} episodes")
@@ -331,6 +334,7 @@ def main() -> None:
                              exponent([(n, data["episodes"][n][m]["decision_median"])
                                        for n in sizes]))
                          for m in args.methods.split(",")}
+    shutil.rmtree(scratch, ignore_errors=True)
     (out / "scale.json").write_text(json.dumps(data, indent=1) + "\n")
     (out / "report.md").write_text(report(data))
     print(report(data))
