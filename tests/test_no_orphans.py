@@ -123,3 +123,21 @@ def test_sighup_to_plan_is_exit_130_and_no_planner(scene20, tmp_path):
     assert proc.returncode == errors.INTERRUPTED
     assert stderr.strip() == "lesample: error: interrupted (SIGHUP)"
     assert survivors(search) == []
+
+
+def test_a_killed_bench_takes_its_workers_and_their_planners_with_it(scene20, tmp_path):
+    """kill -9 of the bench itself: its workers die with it (their death signal), and each
+    kills its planner first."""
+    search = slow(987650)
+    proc = start(["bench", "--methods", "lesample,ffreplan", "--scenes", scene20,
+                  "--entropies", "0.3", "--runs", "1", "--workers", "2", "--search", search,
+                  "-o", str(tmp_path / "r.jsonl")])
+    planner = wait_for_planner(search, proc)[0][0]
+    worker = int(Path(f"/proc/{planner}/stat").read_text().rsplit(")", 1)[1].split()[1])
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and Path(f"/proc/{worker}").exists() and \
+            Path(f"/proc/{worker}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z":
+        time.sleep(0.05)
+    assert survivors(search) == []
