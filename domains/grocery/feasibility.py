@@ -131,6 +131,20 @@ def _within(dist: np.ndarray, lo: int, hi: int) -> float:
     return float(dist[lo:hi + 1].sum()) if lo <= hi else 0.0
 
 
+def plan_length_bound(graph: SceneGraph, heavy: Mapping[str, bool]) -> int:
+    """A lower bound on the length of any plan to the goal: the fewest actions where their
+    closed form applies (``optimal.fewest_actions``: a pick and a place for every unpacked
+    item, plus a put-down and a second pick for every light item that must leave the hand
+    before anything is packed), else a pick and a place for every unpacked item."""
+    from lesample.domains.grocery.optimal import fewest_actions
+
+    fewest = fewest_actions(graph, heavy)
+    if fewest is not None:
+        return fewest
+    unpacked = [o for o in graph.objects if not graph.is_packed(o)]
+    return 2 * len(unpacked) - (1 if graph.held in unpacked else 0)
+
+
 MAX_DRAWS = 200  # weighted draws before falling back to the most probable hypotheses
 MAX_RANKED = 1000  # most probable hypotheses tried after the constrained argmax
 

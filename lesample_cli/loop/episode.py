@@ -75,6 +75,7 @@ class EpisodeResult:
     arrangement_errors: list[str] = field(default_factory=list)
     trace: list[dict[str, Any]] = field(default_factory=list)
     plan_call_times: list[float] = field(default_factory=list)  # wall seconds of each call
+    plan_call_cpu: list[float] = field(default_factory=list)  # its CPU seconds, planner's too
 
     @property
     def time_per_action(self) -> float:
@@ -162,7 +163,9 @@ class Episode:
         if self._left() <= 0:
             return "timeout"
         if self._failures_in_row >= self.max_failures:
-            return f"stuck: {self._failures_in_row} actions failed in a row ({self._last_failure})"
+            what = "decisions ran out of time" if self._last_failure.startswith("decision") \
+                else "actions failed"
+            return f"stuck: {self._failures_in_row} {what} in a row ({self._last_failure})"
         if self._repeated:
             return f"stuck: the same action failed the same way twice ({self._last_failure})"
         return None

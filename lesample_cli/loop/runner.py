@@ -64,6 +64,7 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> RunReco
         if result.fewest_actions is not None:
             result.wasted_actions = result.actions - result.fewest_actions
         result.plan_call_times = [round(call.seconds, 5) for call in planner.log]
+        result.plan_call_cpu = [round(call.cpu, 5) for call in planner.log]
     finally:
         planner.close()
         world.close()
