@@ -18,7 +18,9 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
+from lesample.sim.quiet import import_pybullet
+
+p = import_pybullet()  # noqa: E305 (without its banner on stderr)
 
 from lesample.sim import digit
 from lesample.sim.motion import CollisionChecker, Held, birrt, time_parameterize

@@ -3,7 +3,9 @@ each item is a box or a cylinder with its catalogue size, mass and colour, and a
 
 from __future__ import annotations
 
-import pybullet as p
+from lesample.sim.quiet import import_pybullet
+
+p = import_pybullet()  # noqa: E305 (without its banner on stderr)
 
 from lesample.core.catalogue import ItemClass
 

@@ -21,7 +21,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
+from lesample.sim.quiet import import_pybullet
+
+p = import_pybullet()  # noqa: E305 (without its banner on stderr)
 
 from lesample.sim import layout
 

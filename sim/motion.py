@@ -13,7 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as p
+from lesample.sim.quiet import import_pybullet
+
+p = import_pybullet()  # noqa: E305 (without its banner on stderr)
 from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou

@@ -7,7 +7,9 @@ import os
 
 import imageio.v2 as imageio
 import numpy as np
-import pybullet as p
+from lesample.sim.quiet import import_pybullet
+
+p = import_pybullet()  # noqa: E305 (without its banner on stderr)
 
 from lesample.errors import FileError
 from lesample.sim import layout
@@ -45,23 +47,39 @@ class Recorder:
         self.every = max(1, int(round(1.0 / (FPS * dt))))
         self.steps = 0
         self.frames = 0
+        self.overlay = ""  # a line drawn on every frame (lesample replay: step, action, mistakes)
         if path.lower().endswith(".gif"):
             self.writer = imageio.get_writer(path, mode="I", duration=1000 / FPS, loop=0)
         else:
             self.writer = imageio.get_writer(path, fps=FPS, macro_block_size=8)
 
+    def frame(self) -> np.ndarray:
+        image = render(self.client, EYE, TARGET)
+        return with_text(image, self.overlay) if self.overlay else image
+
     def tick(self) -> None:
         if self.steps % self.every == 0:
-            self.writer.append_data(render(self.client, EYE, TARGET))
+            self.writer.append_data(self.frame())
             self.frames += 1
         self.steps += 1
 
     def close(self) -> None:
         if self.writer is not None:
             if self.frames == 0:
-                self.writer.append_data(render(self.client, EYE, TARGET))
+                self.writer.append_data(self.frame())
             self.writer.close()
             self.writer = None
+
+
+def with_text(image: np.ndarray, text: str) -> np.ndarray:
+    """``image`` with ``text`` on a dark band along its top."""
+    from PIL import Image, ImageDraw
+
+    canvas = Image.fromarray(image)
+    draw = ImageDraw.Draw(canvas)
+    draw.rectangle((0, 0, canvas.width, 18), fill=(20, 20, 20))
+    draw.text((6, 3), text, fill=(255, 255, 255))
+    return np.asarray(canvas)
 
 
 def write_snapshot(client: int, path: str, box_xy) -> None:

@@ -165,7 +165,7 @@ def test_the_live_view_logs_every_event_and_shows_something_at_once():
     # each event is printed once, as a line of the log (the live region is redrawn)
     for line in ("perceived 8 objects", "expected tuna_fish_can: mistake 1", "(pick o6)"):
         logged = [ln for ln in text.replace("\r", "\n").split("\n") if line in ln
-                  and not ln.lstrip().startswith(("✓", "›"))]
+                  and not re.match(r"^[✓› ]?\s*\d+\. ", ln)]  # not the plan window's lines
         assert len(logged) == 1, (line, logged)
     assert "goal reached" in text
 
@@ -193,3 +193,50 @@ def test_the_live_region_fits_an_80_by_24_terminal():
     view.belief = belief
     lines = console.render_lines(view._render(), console.options, pad=False)
     assert len(lines) <= 23 and all(sum(len(seg.text) for seg in ln) <= 80 for ln in lines)
+
+
+# --- a run, kept and replayed; a scene, previewed -------------------------------------------
+
+def test_the_run_record_keeps_each_step_and_its_plan(tmp_path):
+    out = tmp_path / "run.json"
+    assert run_cli("loop", "--scene", "s3", "--entropy", "0.5", "--sim", "symbolic", "-q",
+                   "--json-out", out).returncode == 0
+    result = json.loads(out.read_text())["result"]
+    assert len(result["plans"]) == result["decisions"] >= 2
+    assert len(result["step_times"]) == len(result["trace"]) == result["actions"]
+    for step in result["trace"]:
+        plan = result["plans"][step["plan"]]
+        assert step["action"] in plan["actions"] and set(plan["hypothesis"]) >= {"o1", "o8"}
+        assert step["observation"]["action"] == step["action"]
+    times = [t["at"] for t in result["step_times"]]
+    assert times == sorted(times) and times[-1] <= result["episode_time"]
+
+
+def test_replay_renders_a_record_with_an_overlay(tmp_path):
+    import imageio.v2 as imageio
+
+    out = tmp_path / "run.json"
+    run_cli("loop", "--scene", "s1", "--entropy", "0.3", "--sim", "symbolic", "-q",
+            "--json-out", out)
+    record = json.loads(out.read_text())
+    record["result"]["trace"] = record["result"]["trace"][:2]  # a pick and a pack: quick
+    out.write_text(json.dumps(record))
+    done = run_cli("replay", out, "--record", tmp_path / "run.gif")
+    assert done.returncode == 0, done.stderr
+    frames = imageio.mimread(tmp_path / "run.gif")
+    assert len(frames) > 10
+    band = frames[-1][:18]
+    assert band.mean() < 60 and band.max() > 200  # white text on the dark band
+    bad = run_cli("replay", tmp_path / "run.gif", "--record", tmp_path / "again.gif")
+    assert bad.returncode == errors.FILE_ERROR or bad.returncode == errors.FORMAT_ERROR
+    assert not (tmp_path / "again.gif").exists()
+
+
+def test_show_previews_a_scene(tmp_path):
+    from PIL import Image
+
+    done = run_cli("show", "s3", "-o", tmp_path / "s3.png")
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+    assert Image.open(tmp_path / "s3.png").size == (480, 360)
+    bad = run_cli("show", "s3", "-o", tmp_path / "s3.jpg")
+    assert bad.returncode == errors.FILE_ERROR and not (tmp_path / "s3.jpg").exists()

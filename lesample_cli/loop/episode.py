@@ -53,7 +53,12 @@ class EpisodeResult:
     timed_out: bool = False
     stop_reason: str = ""
     arrangement_errors: list[str] = field(default_factory=list)
+    # what a replay needs: every decision (its hypothesis and plan), every step (the action,
+    # its decision, what was seen) and, apart because wall time never repeats, each step's
+    # clock (episode time after it, its motion planning)
+    plans: list[dict[str, Any]] = field(default_factory=list)
     trace: list[dict[str, Any]] = field(default_factory=list)
+    step_times: list[dict[str, float]] = field(default_factory=list)
 
     @property
     def time_per_action(self) -> float:
@@ -149,6 +154,8 @@ class Episode:
                 break
             r.planning_time += time.perf_counter() - tick
             r.decisions += 1
+            r.plans.append({"hypothesis": dict(decision.hypothesis),
+                            "actions": [str(a) for a in decision.actions]})
             self.emit("plan", {"decision": decision, "belief": belief})
             belief = self._act(belief, decision)
             belief = self.perceive(belief)
@@ -173,7 +180,11 @@ class Episode:
         for k, action in enumerate(decision.actions):
             obs = self.world.execute(action)
             belief = self._observe(belief, obs)
-            step = {"action": str(action), "success": obs.success}
+            seen = {k: v for k, v in obs.to_dict().items() if k != "compute_time"}
+            step = {"action": str(action), "success": obs.success, "plan": len(r.plans) - 1,
+                    "observation": seen}
+            r.step_times.append({"at": round(self._elapsed(), 4),
+                                 "motion": round(obs.compute_time, 4)})
             self._failures_in_row = 0 if obs.success else self._failures_in_row + 1
             if not obs.success:
                 self._last_failure = f"{action}: {obs.failure}"

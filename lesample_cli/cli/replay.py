@@ -1,0 +1,68 @@
+"""``lesample replay``: a run record's actions again, in the physical world, to a video."""
+
+from __future__ import annotations
+
+import click
+
+from lesample.cli.common import OUTPUT, exit_codes
+
+
+def _steps(record: dict, source: str) -> list[str]:
+    from lesample.errors import FormatError
+
+    trace = (record.get("result") or {}).get("trace")
+    if not isinstance(trace, list) or not all(isinstance(s, dict) and isinstance(
+            s.get("action"), str) for s in trace):
+        raise FormatError("result.trace: expected a list of steps with an 'action'", source=source)
+    return [s["action"] for s in trace]
+
+
+@click.command(epilog=exit_codes(31, 42))
+@click.argument("record_path", metavar="RECORD")
+@click.option("--record", "video", type=OUTPUT, required=True,
+              help="The video to write, .mp4 or .gif.")
+def replay(record_path: str, video: str) -> None:
+    """Replay the actions of RECORD (from 'lesample loop --json-out') in the physical world
+    and record them, each frame with an overlay: the step, the action, the mistakes so far.
+
+    The world is rebuilt from the record's scene and seed; a step that now comes out
+    differently from the record (a physical action is not bit-for-bit repeatable across
+    machines) is named on stderr, and the replay goes on.
+
+    \b
+    Example:  lesample loop --scene s1 --entropy 0.4 --json-out run.json
+              lesample replay run.json --record run.mp4
+    """
+    from lesample.core.scene import load_scene
+    from lesample.domains.grocery import Action
+    from lesample.errors import FormatError
+    from lesample.fileio import check_header, display_name, load_json
+    from lesample.sim.pybullet_world import PybulletWorld
+
+    source = display_name(record_path)
+    record = load_json(record_path)
+    check_header(record, "lesample-run", 1, source, "run record")
+    try:
+        actions = [Action.parse(a) for a in _steps(record, source)]
+    except ValueError as err:
+        raise FormatError(f"result.trace: {err}", source=source) from None
+    trace = record["result"]["trace"]
+    seed = record.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise FormatError("seed: expected an integer >= 0", source=source)
+    scene = load_scene(str(record.get("scene_path") or record.get("scene")))
+    world = PybulletWorld(scene, record=video, seed=seed)
+    mistakes, diverged = 0, []
+    try:
+        for k, (action, step) in enumerate(zip(actions, trace), 1):
+            world.recorder.overlay = f"step {k}/{len(actions)}  {action}  mistakes {mistakes}"
+            obs = world.execute(action)
+            mistakes += step.get("valid") is False
+            if obs.success != step.get("success"):
+                diverged.append(k)
+    finally:
+        world.close()
+    if diverged:
+        click.echo(f"replay: steps {', '.join(map(str, diverged[:10]))} came out differently "
+                   "from the record", err=True)
+    click.echo(f"replay: {len(actions)} steps to {video}", err=True)
