@@ -434,3 +434,30 @@ def test_report_writes_its_figures_and_markdown_together(made, tmp_path):
     done = run_cli("report", made / "results.jsonl", "-o", rep)
     assert done.returncode == 0, done.stderr
     assert {"report.md", "fig5_timing.png"} <= {p.name for p in rep.iterdir()}
+
+
+@pytest.mark.parametrize("command", [
+    ["execute", "{d}/plan.txt", "--state", "s1", "-o", "{t}/obs.json"],
+    ["loop", "--scene", "s1", "--entropy", "0.3", "--json-out", "{t}/run.json"]])
+@pytest.mark.parametrize("view", [["--record", "{t}/run.mp4"], ["--snapshot", "{t}/box.png"]])
+def test_a_video_or_snapshot_of_the_symbolic_world_is_refused(made, tmp_path, command, view):
+    args = [a.format(d=made, t=tmp_path) for a in command + ["--sim", "symbolic"] + view]
+    one_line(run_cli(*args), errors.USAGE, view[0])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_bench_progress_names_the_running_episode_and_sums_up():
+    from lesample.cli.bench import _progress
+    from lesample.experiment.protocol import ExperimentProtocol
+
+    todo = ExperimentProtocol(methods=("lesample", "ffreplan"), scenes=("s1",),
+                              entropies=(0.3,), runs=1).episodes()
+    progress = _progress(todo, workers=1)
+    assert progress.running() == "running lesample s1 H=0.3 confuse run 0"
+    progress.finished.add(todo[0].key)
+    assert progress.running() == "running ffreplan s1 H=0.3 confuse run 0"
+    progress.advance({"key": todo[1].key, "method": "ffreplan", "scene": "s1", "entropy": 0.3,
+                      "noise": "confuse", "run": 0, "result": None, "error": "boom"})
+    assert progress.running() == "done"
+    assert progress.summary().startswith("bench: 2 of 2 episodes done")
+    assert progress.summary().endswith("0 succeeded, 0 failed, 1 errors")

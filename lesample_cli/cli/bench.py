@@ -33,7 +33,8 @@ class SceneName(click.ParamType):
 @click.command(epilog=exit_codes(31, 41, 42))
 @list_option("--methods", item=click.Choice(list(METHODS)),
              help="Methods to run, or 'all' (default: the paper's five).")
-@list_option("--scenes", item=SceneName(), help="Scenes: shipped names or files (default: s1 ... s5).")
+@list_option("--scenes", item=SceneName(),
+             help="Scenes: shipped names or files (default: s1 ... s5).")
 @click.option("--preset", type=click.Choice(["table1", "sweep"]), default="sweep",
               show_default=True,
               help="Entropies: table1 = 0.3,0.4,0.5 (Table I); sweep = 0.1 ... 0.9 (Fig. 9; "

@@ -69,7 +69,8 @@ def execute(plan_path: str, state_path: str, sim: str, problem_path: str | None,
     Example:  lesample execute plan.txt --state s1 -o observation.json --state-out next.yaml
     """
     if state_out and os.path.realpath(state_out) == os.path.realpath(output):
-        raise FileError("the same file for -o and --state-out", source=display_name(state_out, output=True))
+        raise FileError("the same file for -o and --state-out",
+                        source=display_name(state_out, output=True))
     text = read_text(plan_path)
     hypothesis = read_hypothesis(read_text(problem_path) if problem_path else text)
     catalogue = default_catalogue()

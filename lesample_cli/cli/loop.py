@@ -5,7 +5,8 @@ from __future__ import annotations
 import click
 from rich.console import Console
 
-from lesample.cli.common import (MAX_SECONDS, OUTPUT, PLANNER_CODES, Finite, entropy_option, exit_codes,
+from lesample.cli.common import (MAX_SECONDS, OUTPUT, PLANNER_CODES, Finite, entropy_option,
+                                 exit_codes,
                                  fd_option, method_option, noise_option, perception_option,
                                  seed_option, sim_option, view_options, world_options,
                                  world_perception)

@@ -9,7 +9,8 @@ import click
 
 from lesample.domains import grocery
 from lesample import fd_wrapper
-from lesample.cli.common import MAX_SECONDS, PLANNER_CODES, Finite, as_path, exit_codes, output_option
+from lesample.cli.common import (MAX_SECONDS, PLANNER_CODES, Finite, as_path, exit_codes,
+                                 output_option)
 from lesample.errors import PDDLError
 from lesample.fileio import display_name, read_text, write_text
 from lesample.domains.grocery import HYPOTHESIS_TAG
@@ -39,7 +40,8 @@ def _check_domain(problem_text: str, problem: str, domain: str | None) -> str:
               help=f"A Fast Downward search string [default: {fd_wrapper.DEFAULT_SEARCH}].")
 @click.option("--time-limit", type=Finite(min=0, min_open=True, max=MAX_SECONDS), default=None,
               help="Seconds; the planner's whole process tree is killed at the limit.")
-@click.option("--memory-limit", type=click.IntRange(min=16, max=2 ** 30), default=None, help="Megabytes.")
+@click.option("--memory-limit", type=click.IntRange(min=16, max=2 ** 30), default=None,
+              help="Megabytes.")
 @click.option("--planner", "driver", default=None, envvar=fd_wrapper.planner.ENV_DRIVER,
               help="A fast-downward.py to use instead of the bundled one "
                    f"(also ${fd_wrapper.planner.ENV_DRIVER}).")

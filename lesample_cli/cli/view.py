@@ -30,7 +30,8 @@ def belief_table(belief: Belief, hypothesis: dict[str, str] | None = None,
         top = belief.top(obj.id)
         planned = (hypothesis or {}).get(obj.id, "")
         table.add_row(obj.id, belief.graph.support[obj.id], top, f"{max(obj.probs):.2f}",
-                      f"{entropies[obj.id]:.2f}", Text(planned, style="" if planned != top else "dim"),
+                      f"{entropies[obj.id]:.2f}",
+                      Text(planned, style="" if planned != top else "dim"),
                       "yes" if obj.observed else "")
     if len(belief.objects) > max_rows:
         table.add_row(f"... {len(belief.objects) - max_rows} more", "", "", "", "", "", "")
@@ -91,7 +92,8 @@ class LoopView:
                 return (f"  {data['action']}: saw {obs.picked_class}, expected "
                         f"{self.hypothesis.get(data['action'].obj)}: mistake {self.mistakes}, "
                         "replanning")
-            return f"  {data['action']}" + (f"  (saw {obs.picked_class})" if obs.picked_class else "")
+            seen = f"  (saw {obs.picked_class})" if obs.picked_class else ""
+            return f"  {data['action']}{seen}"
         if kind == "failure":
             self.status = "replanning"
             return f"  {data['action']}: failed ({data['observation'].failure}), replanning"
@@ -107,8 +109,10 @@ class LoopView:
         if self.plan:
             start = max(0, min(self.done - 1, len(self.plan) - PLAN_WINDOW))
             shown = self.plan[start:start + PLAN_WINDOW]
-            lines = [f"{'✓' if start + k < self.done else '›' if start + k == self.done else ' '}"
-                     f" {start + k + 1:>2}. {step}" for k, step in enumerate(shown)]
+            marks = ["✓" if start + k < self.done else "›" if start + k == self.done else " "
+                     for k in range(len(shown))]
+            lines = [f"{mark} {start + k + 1:>2}. {step}"
+                     for k, (mark, step) in enumerate(zip(marks, shown))]
             parts.append(Text(f"plan ({self.done}/{len(self.plan)} done)\n" + "\n".join(lines)))
         if self.belief is not None:
             parts.append(belief_table(self.belief, self.hypothesis))

@@ -19,7 +19,6 @@ assumes. The file format (JSON)::
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -124,7 +123,8 @@ MAX_OBJECTS = 64
 MAX_SLOTS = 64
 
 
-def _object(entry: Any, k: int, classes: tuple[str, ...], source: str) -> tuple[ObjectBelief, str, Any]:
+def _object(entry: Any, k: int, classes: tuple[str, ...],
+            source: str) -> tuple[ObjectBelief, str, Any]:
     def fail(message: str) -> FormatError:
         return FormatError(f"objects[{k}]: {message}", source=source)
 

@@ -160,7 +160,7 @@ def parse_scene(data: Any, source: str, catalogue: Catalogue | None = None) -> S
                        f"{', '.join(catalogue.names)})")
     xy = box.get("xy")
     scene = Scene(name=name, items=items, box_slots=slots,
-                  box_xy=numbers(xy, "box.xy", 2, fail) if xy is not None else None,  # type: ignore[arg-type]
+                  box_xy=numbers(xy, "box.xy", 2, fail) if xy is not None else None,  # type: ignore
                   extra=plain(sim or {}, "sim", fail))
     scene.graph.check(source)
     heavy = [i.id for i in items if catalogue.is_heavy(i.cls)]

@@ -80,7 +80,6 @@ def check_record(record: Any, number: int, source: str) -> None:
 def _check_task(record: dict, fail) -> None:
     """The fields the report rebuilds a task from: they must name known parts."""
     from lesample.core.entropy import NOISE_MODELS
-    from lesample.loop.perception import DETECTORS
     from lesample.loop.world import SIMULATORS
 
     seed = record.get("seed")
@@ -99,7 +98,8 @@ def _check_task(record: dict, fail) -> None:
     if not isinstance(config.get("planner", {}), dict):
         raise fail("config.planner: expected a mapping")
     timeout = config.get("timeout", 900)
-    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not math.isfinite(timeout):
+    if (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
+            or not math.isfinite(timeout)):
         raise fail("config.timeout: expected a finite number")
     for name in ("sim", "perception"):
         if not isinstance(config.get(name, ""), str):

@@ -60,8 +60,10 @@ def execute_plan(world: Executor, actions: list[Action],
 # --- reading an observation back, and folding it into a belief (lesample update) ----------
 
 def _mapping(value: Any, what: str, kind: type, fail) -> dict[str, Any]:
-    if not isinstance(value, dict) or not all(isinstance(k, str) and isinstance(v, kind)
-                                              and not isinstance(v, bool) for k, v in value.items()):
+    def good(k: Any, v: Any) -> bool:
+        return isinstance(k, str) and isinstance(v, kind) and not isinstance(v, bool)
+
+    if not isinstance(value, dict) or not all(good(k, v) for k, v in value.items()):
         raise fail(f"{what}: expected a mapping of object ids to {kind.__name__}s")
     return value
 
