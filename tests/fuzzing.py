@@ -221,8 +221,11 @@ class Case:
 
 
 def _option(name, good):
-    """An option with a good value, a generated one, or left out."""
-    return st.one_of(st.just([]), st.just([name, good]), NUMBERS.map(lambda v: [name, v]))
+    """An option left out or with a good value (mostly, so that cases reach past the command
+    line), or with a generated one."""
+    return st.sampled_from(["out", "good", "good", "bad"]).flatmap(
+        lambda kind: st.just([]) if kind == "out" else st.just([name, good]) if kind == "good"
+        else NUMBERS.map(lambda v: [name, v]))
 
 
 def _flat(parts):
