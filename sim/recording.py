@@ -12,6 +12,7 @@ from lesample.sim.quiet import import_pybullet
 p = import_pybullet()  # noqa: E305 (without its banner on stderr)
 
 from lesample.errors import FileError
+from lesample.fileio import write_bytes
 from lesample.sim import layout
 
 FPS = 10  # frames per simulated second
@@ -88,4 +89,4 @@ def write_snapshot(client: int, path: str, box_xy) -> None:
     x, y, z = layout.table_to_world(tuple(box_xy))
     image = render(client, (x, y, z + SNAPSHOT_EYE_HEIGHT), (x, y, z), size=(480, 480),
                    up=(1, 0, 0), fov=45.0)
-    imageio.imwrite(path, image)
+    write_bytes(path, imageio.imwrite("<bytes>", image, format="png"))  # lesample's one writer

@@ -76,16 +76,21 @@ class Classifier:
         return torch.softmax(logits.double() / self.temperature, dim=1).numpy()
 
     def save_checked(self, path: str | Path) -> None:
-        """``save``, with a FileError naming the file when it cannot be written."""
-        try:
-            self.save(path)
-        except OSError as err:
-            raise FileError(f"cannot write: {err.strerror or err}", source=str(path)) from None
+        """``save`` through lesample's one writer: atomic, a FileError naming the file."""
+        import io
 
-    def save(self, path: str | Path) -> None:
+        from lesample.fileio import write_bytes
+
+        blob = io.BytesIO()
+        self.save(blob)
+        write_bytes(path, blob.getvalue())
+
+    def save(self, path) -> None:
+        """To a path or a binary file object."""
         torch.save({"format": FORMAT, "version": VERSION, "classes": list(self.classes),
                     "crop": CROP, "temperature": float(self.temperature),
-                    "state_dict": self.net.state_dict(), "meta": self.meta}, str(path))
+                    "state_dict": self.net.state_dict(), "meta": self.meta},
+                   path if hasattr(path, "write") else str(path))
 
 
 def load_classifier(path: str | Path | None = None,
