@@ -461,3 +461,9 @@ def test_the_bench_progress_names_the_running_episode_and_sums_up():
     assert progress.running() == "done"
     assert progress.summary().startswith("bench: 2 of 2 episodes done")
     assert progress.summary().endswith("0 succeeded, 0 failed, 1 errors")
+
+
+def test_found_by_the_fuzz_bench(tmp_path):
+    """bench/fuzz.py's finds, kept: a required -o left out, and an empty problem on stdin."""
+    one_line(run_cli("show", "s3"), errors.USAGE, "--output")
+    one_line(run_cli("plan", "-", stdin=""), errors.FORMAT_ERROR, "<stdin>", "empty input")

@@ -171,8 +171,10 @@ def world_options(sim: str, **given) -> dict:
 
 def output_option(default: str = STDIO, help: str = "Output file ('-' for stdout).",
                   required: bool = False):
-    return click.option("-o", "--output", type=OUTPUT, default=None if required else default,
-                        required=required, show_default=not required, help=help)
+    if required:  # no default at all: click (8.3+) takes an explicit None for a value
+        return click.option("-o", "--output", type=OUTPUT, required=True, help=help)
+    return click.option("-o", "--output", type=OUTPUT, default=default, show_default=True,
+                        help=help)
 
 
 @contextmanager

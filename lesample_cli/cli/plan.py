@@ -30,7 +30,7 @@ def _check_domain(problem_text: str, problem: str, domain: str | None) -> str:
     return str(grocery.DOMAIN_PDDL)
 
 
-@click.command(epilog=exit_codes(*PLANNER_CODES))
+@click.command(epilog=exit_codes(31, *PLANNER_CODES))
 @click.argument("problem", metavar="PROBLEM")
 @click.option("--domain", "-d", default=None,
               help="PDDL domain file [default: the shipped grocery domain].")
