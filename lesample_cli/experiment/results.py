@@ -99,7 +99,8 @@ def _check_task(record: dict, fail) -> None:
     if not isinstance(config.get("planner", {}), dict):
         raise fail("config.planner: expected a mapping")
     timeout = config.get("timeout", 900)
-    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not math.isfinite(timeout):
+    if (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
+            or not math.isfinite(timeout)):
         raise fail("config.timeout: expected a finite number")
     for name in ("sim", "perception"):
         if not isinstance(config.get(name, ""), str):
