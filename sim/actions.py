@@ -42,6 +42,7 @@ GRIP_FORCE = 1000.0  # N: the suction constraint's strength
 # hand would pass 3 m/s and fling what it holds.
 SPEED_SCALE = 0.5
 STANCE_TRIES = 4  # other stances tried when the current one reaches nothing
+CARRY_Z = 1.15  # m: a held item is carried on a walk at this height where it must be raised
 MAX_JUMP = 0.35  # rad: the most one joint may turn between points 2 cm apart on a vertical move
 
 
@@ -264,23 +265,48 @@ class Hands:
                     self.walk(where)
                 return found
             reasons.append(f"{_label(where)}: {found}")
-        return reasons[0] + (f" (and {len(reasons) - 1} other stances)" if len(reasons) > 1
-                             else "")
+        return "; ".join(reasons)
 
     def _carry(self, arm: digit.Arm | None, where: stances.Stance, origin: stances.Stance):
         """Stand at ``where`` for planning, the carrying ``arm`` as it will arrive: [] when
-        its joints are collision-free there as they are, the path home (taken before the
-        walk) when home is, None when neither."""
+        its joints are collision-free there as they are, else the path taken before the
+        walk, the held item raised to CARRY_Z (above every stack and the tote's wall) or the
+        arm brought home, whichever is collision-free at ``where``; None when neither is."""
         self.stand(where)
         if arm is None or self.checker(arm).valid(self.q[arm.side]):
             return []
-        self.stand(origin)
-        path = self._carry_home(arm)
-        if path is None:
-            return None
-        self.q[arm.side] = arm.home()
+        start = self.q[arm.side]
+        for make in (self._raise, self._carry_home):
+            self.q[arm.side] = start
+            self.stand(origin)
+            path = make(arm)
+            if path is None:
+                continue
+            self.q[arm.side] = path[-1]
+            self.stand(where)
+            if self.checker(arm).valid(path[-1]):
+                return path
+        self.q[arm.side] = start
         self.stand(where)
-        return path if self.checker(arm).valid(arm.home()) else None
+        return None
+
+    def _raise(self, arm: digit.Arm):
+        """Joint waypoints that lift the held item straight up to CARRY_Z, checked for
+        collisions; None where the arm cannot."""
+        q = self.q[arm.side]
+        contact = digit.forward(arm, q)[0]
+        steps = max(1, int(np.ceil((CARRY_Z - contact[2]) / 0.03)))
+        path = [q]
+        for k in range(1, steps + 1):
+            z = contact[2] + (CARRY_Z - contact[2]) * k / steps
+            nxt = digit.move_contact(arm, path[-1], [contact[0], contact[1], z])
+            if nxt is None or np.max(np.abs(nxt - path[-1])) > MAX_JUMP:
+                return None
+            path.append(nxt)
+        checker = self._start_checker(arm)
+        ok = all(checker.edge_valid(a, b) for a, b in zip(path, path[1:]))
+        self.restore(arm)
+        return path if ok else None
 
     def _carry_home(self, arm: digit.Arm):
         """A path that brings ``arm`` (and what it holds) home, [q] when it is there; None
