@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import re
 import shutil
 import statistics
@@ -193,7 +192,7 @@ def episodes(path: str, method: str, entropy: float, runs: int) -> list[dict]:
         start = time.perf_counter()
         try:
             r = run_episode(EpisodeConfig(path, entropy, method=method, seed=seed,
-                                          timeout=TIMEOUT))["result"]
+                                          timeout=TIMEOUT)).result
         except LesampleError as err:
             out.append({"error": str(err)})
             continue
