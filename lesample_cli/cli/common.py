@@ -143,9 +143,10 @@ def perception_option(default: str | None):
 
 fd_option = click.option("--fd", type=click.Choice(["inprocess", "driver"]), default="inprocess",
                          show_default=True,
-                         help="inprocess: FD's translator in this process, its search binary as "
-                              "a subprocess; driver: a fast-downward.py call per plan. Same "
-                              "plans.")
+                         help="inprocess: the task prepared in this process (the grocery task "
+                              "written as SAS+ directly, another domain through FD's "
+                              "translator) and only FD's search binary run; driver: a "
+                              "fast-downward.py call per plan. Same plans.")
 
 
 def view_options(command):
