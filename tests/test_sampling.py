@@ -131,3 +131,21 @@ def test_feasible_sampling_says_none_when_nothing_is_reachable():
     graph = SceneGraph({"o0": "table", "o1": "table"}, {}, 1)
     probs = {"o0": (1.0, 0.0, 0.0), "o1": (0.0, 1.0, 0.0)}  # both heavy, one slot
     assert sample_feasible(graph, CLASSES, probs, {"a", "b"}, np.random.default_rng(0)) is None
+
+
+def test_the_conditional_draw_never_contradicts_a_certain_object(catalogue):
+    """A certain heavy item whose probabilities sum to 1 - 1e-16, and the others' weights
+    making room for it impossible: no draw at all, rather than a draw that makes it light."""
+    from lesample.domains.grocery import sample_feasible
+
+    graph = SceneGraph({"a": "hand", "b": "table", "c": "table"}, {}, 2)
+    names = catalogue.names
+    heavy = catalogue.heavy_classes
+    almost = tuple(0.9999999999999999 if n == "sugar_box" else 0.0 for n in names)
+    certain = {"a": almost, "b": tuple(1.0 if n == "cracker_box" else 0.0 for n in names),
+               "c": tuple(1.0 if n == "mustard_bottle" else 0.0 for n in names)}
+    assert sum(almost) < 1.0
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        draw = sample_feasible(graph, names, certain, heavy, rng)
+        assert draw is None or draw["a"] in heavy

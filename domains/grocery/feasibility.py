@@ -92,6 +92,10 @@ def sample_feasible(graph: SceneGraph, classes: Sequence[str],
     heavy_mask = np.array([c in heavy_classes for c in classes])
     rows = np.array([probs[o] for o in objs], dtype=float).reshape(len(objs), len(classes))
     q = rows[:, heavy_mask].sum(axis=1)  # P(object i is heavy)
+    # A weight of probability zero must never be drawn: a sum like 0.9999999999999999 for a
+    # certain object would otherwise leave its other weight a 1e-16 chance, which the count
+    # condition could make the only choice (an observed heavy item planned as light).
+    q = np.where(q > 1.0 - 1e-9, 1.0, np.where(q < 1e-9, 0.0, q))
     lo, hi = heavy_count_bounds(graph)
     tail = _count_tails(q, hi)  # tail[i][k]: P(exactly k heavy among objects i.., k <= hi)
     count, weights = 0, []
