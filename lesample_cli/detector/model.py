@@ -70,6 +70,8 @@ class ImageDetector:
         height = segment.height_map(np.nan_to_num(depth, nan=0.0), shot.K) \
             if depth is not None else None
         found = self.segmenter.segment(shot.rgb, height).instances
+        if height is not None:
+            found = segment.split_levels(found, height)
         found = _drop_small(found)
         names, found = _names(found, shot.reference)
         if depth is None:

@@ -245,3 +245,60 @@ class Segmenter:
     def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:
         obj, core, obj_full = self.maps(rgb, height)
         return instances_from_maps(obj, core, rgb.shape[:2], obj_full)
+
+
+# --- with depth: split an instance whose top faces stand at different heights --------------
+
+FLAT = 0.002  # metres of height per pixel: below this a pixel is on a horizontal face
+LEVEL_GAP = 0.02  # faces this far apart in height are tops of different objects
+MIN_FACE = 60  # pixels of a face that counts ...
+MIN_FACE_SHARE = 0.08  # ... and this share of its instance
+
+
+def split_levels(instances: np.ndarray, height: np.ndarray) -> np.ndarray:
+    """Each instance whose horizontal faces (pixels where the height barely changes) form
+    separate regions at clearly different heights is split, every pixel joining its nearest
+    face: a box lying on another of its colour, which the network may see as one."""
+    from scipy import ndimage
+
+    gv = np.zeros_like(height)
+    gu = np.zeros_like(height)
+    gv[1:-1] = np.abs(height[2:] - height[:-2]) / 2
+    gu[:, 1:-1] = np.abs(height[:, 2:] - height[:, :-2]) / 2
+    flat = np.maximum(gv, gu) < FLAT
+    out = instances.copy()
+    next_label = int(instances.max()) + 1
+    for k, box in enumerate(ndimage.find_objects(instances), 1):
+        if box is None:
+            continue
+        mine = instances[box] == k
+        faces, n = ndimage.label(mine & flat[box])
+        if n < 2:
+            continue
+        sizes = np.bincount(faces.ravel())
+        levels = [(float(np.median(height[box][faces == f])), f) for f in range(1, n + 1)
+                  if sizes[f] >= max(MIN_FACE, MIN_FACE_SHARE * mine.sum())]
+        groups = _height_groups(levels)
+        if len(groups) < 2:
+            continue
+        seeds = np.zeros(mine.shape, np.int32)
+        for g, members in enumerate(groups, 1):
+            seeds[np.isin(faces, members)] = g
+        _, (iy, ix) = ndimage.distance_transform_edt(seeds == 0, return_indices=True)
+        nearest = seeds[iy, ix]
+        region = out[box]
+        for g in range(2, len(groups) + 1):
+            region[mine & (nearest == g)] = next_label
+            next_label += 1
+    return out
+
+
+def _height_groups(levels: list[tuple[float, int]]) -> list[list[int]]:
+    groups: list[list[int]] = []
+    last = None
+    for h, f in sorted(levels):
+        if last is None or h - last > LEVEL_GAP:
+            groups.append([])
+        groups[-1].append(f)
+        last = h
+    return groups
