@@ -7,14 +7,20 @@ from lesample.loop.runner import EpisodeConfig, run_episode
 
 
 @pytest.mark.slow
-def test_lesample_packs_a_scene_from_images_in_pybullet():
+@pytest.mark.parametrize("perception", [
+    "detector",
+    pytest.param("detector-learned", marks=pytest.mark.xfail(
+        reason="the shipped segmenter misses s1's potted meat can and merges two stacks "
+               "(docs/perception.md, weaknesses)")),
+])
+def test_lesample_packs_a_scene_from_images_in_pybullet(perception):
     events = []
     record = run_episode(EpisodeConfig(scene="s1", entropy=0.3, sim="pybullet",
-                                       perception="detector", seed=0),
+                                       perception=perception, seed=0),
                          on_event=lambda kind, data: events.append((kind, data)))
     r = record["result"]
     assert r["success"] and r["items_packed"] == 8, r["arrangement_errors"]
     first_belief = next(data["belief"] for kind, data in events if kind == "belief")
-    assert first_belief.provenance["perception"] == "detector"
+    assert first_belief.provenance["perception"] == perception
     assert abs(first_belief.entropy - 0.3) < 0.005
     assert r["motion_time"] > 0 and r["robot_time"] > 0

@@ -15,7 +15,7 @@ from lesample.core.belief import load_belief
 from lesample.core.catalogue import default_catalogue
 from lesample.cli import main
 from lesample.detector.frame import sidecar_path
-from lesample.detector.model import ImageDetector
+from lesample.detector.model import ImageDetector, LearnedImageDetector
 from lesample.detector.net import SHIPPED_WEIGHTS, CropNet
 from lesample.loop.episode import Episode, PerceptionSettings
 from lesample.errors import FILE_ERROR, FORMAT_ERROR
@@ -82,7 +82,8 @@ def test_perceive_image_leaves_out_the_hidden_item(captured, tmp_path):
     assert sorted(belief.ids()) == ["o2", "o3"]
 
 
-def test_an_uncovered_item_joins_the_belief_during_the_loop(tmp_path):
+@pytest.mark.parametrize("detector", [ImageDetector, LearnedImageDetector])
+def test_an_uncovered_item_joins_the_belief_during_the_loop(tmp_path, detector):
     catalogue = default_catalogue()
     scene = load_scene(str(write_scene(tmp_path, HIDDEN_SCENE, "hidden")), catalogue)
     world = StaticWorld(scene, catalogue)
@@ -90,7 +91,7 @@ def test_an_uncovered_item_joins_the_belief_during_the_loop(tmp_path):
     events = []
     try:
         ctx = MethodContext(planner, catalogue, np.random.default_rng(0), {})
-        episode = Episode(world, ImageDetector(catalogue), method("lesample")(ctx), catalogue,
+        episode = Episode(world, detector(catalogue), method("lesample")(ctx), catalogue,
                           PerceptionSettings(0.1, "smooth", 3, scene.box_slots),
                           timeout=600, on_event=lambda kind, data: events.append((kind, data)))
         result = episode.run(lambda: planner.calls)

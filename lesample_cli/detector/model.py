@@ -54,10 +54,9 @@ class ImageDetector:
                               source=str(weights or "shipped weights"))
 
     def detect(self, world: Any) -> list[Detection]:
-        shot = capture(world)
-        seen = Capture(shot.rgb, shot.depth, shot.K, shot.T_world_cam,
-                       world.scene().box_slots, reference=shot)
-        return [d for d in self.detect_capture(seen) if not d.id.startswith(UNRESOLVED)]
+        """The loop's look, cut by the simulator's instance masks (the segmenter is not yet
+        good enough for the loop: docs/perception.md; ``LearnedImageDetector`` uses it)."""
+        return self.detect_frame(capture(world), world.scene().box_slots)
 
     def detect_capture(self, shot: Capture, use_depth: bool = True) -> list[Detection]:
         """One Detection per instance found in ``shot`` (RGB only when ``use_depth`` is off)."""
@@ -96,6 +95,18 @@ class ImageDetector:
         return [Detection(s.name, tuple(float(v) for v in row), *where[s.name],
                           tuple(round(v, 4) for v in s.center))
                 for s, row in zip(seen, probs)]
+
+
+class LearnedImageDetector(ImageDetector):
+    """The loop's look with the instances found by the segmenter in the head camera's RGB-D."""
+
+    name = "detector-learned"
+
+    def detect(self, world: Any) -> list[Detection]:
+        shot = capture(world)
+        seen = Capture(shot.rgb, shot.depth, shot.K, shot.T_world_cam,
+                       world.scene().box_slots, reference=shot)
+        return [d for d in self.detect_capture(seen) if not d.id.startswith(UNRESOLVED)]
 
 
 def _drop_small(found: np.ndarray) -> np.ndarray:

@@ -74,7 +74,8 @@ SIMULATORS: dict[str, SimulatorEntry] = {
                                perception="synthetic", perceptions=("synthetic",)),
     "pybullet": SimulatorEntry("lesample.sim.pybullet_world:PybulletWorld",
                                "a simulated Digit packs physically, arms moved by BiRRT",
-                               perception="detector", perceptions=("detector", "synthetic"),
+                               perception="detector",
+                               perceptions=("detector", "detector-learned", "synthetic"),
                                options=SIMULATOR_OPTIONS),
 }
 
