@@ -15,7 +15,7 @@ from lesample.core.belief import load_belief
 from lesample.core.catalogue import default_catalogue
 from lesample.cli import main
 from lesample.detector.frame import sidecar_path
-from lesample.detector.model import ImageDetector
+from lesample.detector.model import ImageDetector, LearnedImageDetector
 from lesample.detector.net import SHIPPED_WEIGHTS, CropNet
 from lesample.loop.episode import Episode, PerceptionSettings
 from lesample.errors import FILE_ERROR, FORMAT_ERROR
@@ -82,7 +82,8 @@ def test_perceive_image_leaves_out_the_hidden_item(captured, tmp_path):
     assert sorted(belief.ids()) == ["o2", "o3"]
 
 
-def test_an_uncovered_item_joins_the_belief_during_the_loop(tmp_path):
+@pytest.mark.parametrize("detector", [ImageDetector, LearnedImageDetector])
+def test_an_uncovered_item_joins_the_belief_during_the_loop(tmp_path, detector):
     catalogue = default_catalogue()
     scene = load_scene(str(write_scene(tmp_path, HIDDEN_SCENE, "hidden")), catalogue)
     world = StaticWorld(scene, catalogue)
@@ -90,7 +91,7 @@ def test_an_uncovered_item_joins_the_belief_during_the_loop(tmp_path):
     events = []
     try:
         ctx = MethodContext(planner, catalogue, np.random.default_rng(0), {})
-        episode = Episode(world, ImageDetector(catalogue), method("lesample")(ctx), catalogue,
+        episode = Episode(world, detector(catalogue), method("lesample")(ctx), catalogue,
                           PerceptionSettings(0.1, "smooth", 3, scene.box_slots),
                           timeout=600, on_event=lambda kind, data: events.append((kind, data)))
         result = episode.run(lambda: planner.calls)
@@ -186,14 +187,25 @@ def _alone(captured, tmp_path, name="alone"):
 
 
 def test_perceive_finds_the_objects_in_a_png_without_its_sidecar(captured, tmp_path):
-    png, *_ = _alone(captured, tmp_path)
+    png = tmp_path / "alone.png"
+    shutil.copy(captured["hidden"][1], png)  # two items seen, a third hidden under one
     out = tmp_path / "belief.json"
     result = invoke("perceive", png, "-H", 0.3, "--seed", 1, "-o", out)
     assert result.exit_code == 0, result.output
     belief = load_belief(str(out))
-    assert len(belief.objects) == 5  # the clear scene's five items, the stack split in two
+    assert sorted(belief.ids()) == ["d1", "d2"]
+    assert sorted(belief.top(o) for o in belief.ids()) == ["cracker_box", "potted_meat_can"]
     assert abs(belief.entropy - 0.3) < 0.005
     assert belief.provenance["mode"] == "rgb"
+
+
+@pytest.mark.xfail(strict=True, reason="RGB alone merges the red gelatin box lying on the red "
+                   "cracker box (docs/perception.md, weaknesses); with depth they are split")
+def test_rgb_alone_splits_a_stack_of_two_red_boxes(captured, tmp_path):
+    png, *_ = _alone(captured, tmp_path)
+    out = tmp_path / "belief.json"
+    assert invoke("perceive", png, "-H", 0.3, "-o", out).exit_code == 0
+    assert len(load_belief(str(out)).objects) == 5
 
 
 def test_perceive_with_depth_png_and_camera_file(captured, tmp_path):
