@@ -22,8 +22,8 @@ from lesample.report.stats import wilson
 ITERATIONS = (10, 100, 1000)
 
 
-def configurations() -> list[tuple[str, int, bool]]:
-    return [(m, k, p) for m in ("pomcp-er", "despot") for p in (True, False) for k in ITERATIONS]
+def configurations(methods: list[str], iterations: list[int]) -> list[tuple[str, int, bool]]:
+    return [(m, k, p) for m in methods for p in (True, False) for k in iterations]
 
 
 def run(method: str, iterations: int, preferred: bool, args) -> Path:
@@ -61,6 +61,8 @@ def main() -> None:
     parser.add_argument("--entropies", default="0.4")
     parser.add_argument("--noise", default="confuse")
     parser.add_argument("--timeout", type=float, default=900.0)
+    parser.add_argument("--methods", default="pomcp-er,despot")
+    parser.add_argument("--iterations", default=",".join(map(str, ITERATIONS)))
     parser.add_argument("-o", "--output", default="results/budgets")
     args = parser.parse_args()
     Path(args.output).mkdir(parents=True, exist_ok=True)
@@ -68,7 +70,14 @@ def main() -> None:
              "items packed | wasted actions | planning s / decision | planning s / episode | "
              "total time (s) |", "|---|---|---|---|---|---|---|---|---|---|"]
     print("\n".join(lines), flush=True)
-    for method, iterations, preferred in configurations():
+    methods, budgets = args.methods.split(","), [int(k) for k in args.iterations.split(",")]
+    done = Path(args.output) / "budgets.md"
+    if done.exists():  # keep the rows of an earlier, interrupted run
+        lines = done.read_text().splitlines()
+    for method, iterations, preferred in configurations(methods, budgets):
+        if any(ln.startswith(f"| {method} | {iterations} | {'yes' if preferred else 'no'} |")
+               for ln in lines):
+            continue
         lines.append(row(method, iterations, preferred, run(method, iterations, preferred, args)))
         print(lines[-1], flush=True)
         (Path(args.output) / "budgets.md").write_text("\n".join(lines) + "\n")
