@@ -459,7 +459,10 @@ def _names_a_file(line: str, d: Path, out: str, case: Case) -> bool:
         return True
     if out == "-" and line.startswith("lesample: error: -: "):
         return True
-    return any(a in line for a in case.args if a and not a.startswith("-"))
+    parts = line.split(": ")  # lesample: error: WHAT: message
+    named = parts[2] if len(parts) > 3 else ""
+    return any(a in line for a in case.args if a and not a.startswith("-")) or any(
+        a == named for a in case.args if a)  # an output file called "--seed" is a file too
 
 
 def _is_output(name: str, d: Path, out: str, case: Case, code: int) -> bool:

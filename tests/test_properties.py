@@ -49,3 +49,10 @@ def test_the_judge_catches_what_it_must(tmp_path):
     two = fuzzing.judge(case, result(31, "warning\nlesample: error: b.json: bad\n"),
                         {"b.json": b"{}"}, {"b.json": b"{x"}, tmp_path, "-")
     assert any("exactly one line" in p for p in two) and any("changed" in p for p in two)
+    odd = fuzzing.Case("show", ["s3", "-o", "--seed"])
+    named = fuzzing.judge(odd, result(30, "lesample: error: --seed: expected a .png file\n"),
+                          {}, {}, tmp_path, "-")
+    assert named == []
+    unnamed = fuzzing.judge(odd, result(30, "lesample: error: expected a .png file\n"),
+                            {}, {}, tmp_path, "-")
+    assert any("names no file" in p for p in unnamed)
