@@ -407,7 +407,12 @@ def run_case(case: Case) -> list[str]:
         out = output_path(case.output, d)
         args = [a.replace("{d}", str(d)).replace("{out}", out) for a in case.args]
         before = _snapshot(d)
-        result = CliRunner().invoke(main, [case.command, *args], input=case.stdin)
+        here = os.getcwd()
+        os.chdir(d)  # a relative path the command makes up lands where it is judged
+        try:
+            result = CliRunner().invoke(main, [case.command, *args], input=case.stdin)
+        finally:
+            os.chdir(here)
         after = _snapshot(d)
         LAST_CODES.append(result.exit_code)
         problems = judge(case, result, before, after, d, out)

@@ -467,3 +467,10 @@ def test_found_by_the_fuzz_bench(tmp_path):
     """bench/fuzz.py's finds, kept: a required -o left out, and an empty problem on stdin."""
     one_line(run_cli("show", "s3"), errors.USAGE, "--output")
     one_line(run_cli("plan", "-", stdin=""), errors.FORMAT_ERROR, "<stdin>", "empty input")
+
+
+def test_report_to_dash_is_refused_not_a_folder_called_dash(made, tmp_path):
+    """Found in the repository after a fuzz run: report -o - had made a folder named '-'."""
+    one_line(run_cli("report", made / "results.jsonl", "-o", "-", cwd=tmp_path),
+             errors.FILE_ERROR, "-:", "not stdout")
+    assert list(tmp_path.iterdir()) == []

@@ -31,6 +31,9 @@ def report(results: str, output: str, command: str | None, no_figures: bool) -> 
 
     if not output:
         raise FileError("empty folder name", source="''")
+    if output == "-":  # '-' is stdout everywhere else: never a folder called '-'
+        raise FileError("report writes a folder (report.md and figures), not stdout",
+                        source="-")
     out = Path(output)
     check_output(out / "report.md")
     results_file = ResultsFile(results)
