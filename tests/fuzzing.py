@@ -407,7 +407,12 @@ def run_case(case: Case) -> list[str]:
         out = output_path(case.output, d)
         args = [a.replace("{d}", str(d)).replace("{out}", out) for a in case.args]
         before = _snapshot(d)
-        result = CliRunner().invoke(main, [case.command, *args], input=case.stdin)
+        here = os.getcwd()
+        os.chdir(d)  # a relative path the command makes up lands where it is judged
+        try:
+            result = CliRunner().invoke(main, [case.command, *args], input=case.stdin)
+        finally:
+            os.chdir(here)
         after = _snapshot(d)
         LAST_CODES.append(result.exit_code)
         problems = judge(case, result, before, after, d, out)
@@ -459,7 +464,10 @@ def _names_a_file(line: str, d: Path, out: str, case: Case) -> bool:
         return True
     if out == "-" and line.startswith("lesample: error: -: "):
         return True
-    return any(a in line for a in case.args if a and not a.startswith("-"))
+    parts = line.split(": ")  # lesample: error: WHAT: message
+    named = parts[2] if len(parts) > 3 else ""
+    return any(a in line for a in case.args if a and not a.startswith("-")) or any(
+        a == named for a in case.args if a)  # an output file called "--seed" is a file too
 
 
 def _is_output(name: str, d: Path, out: str, case: Case, code: int) -> bool:
