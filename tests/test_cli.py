@@ -11,6 +11,7 @@ import pytest
 
 from lesample import errors
 from lesample.core.scene import load_scene
+from lesample.loop.record import RunRecord
 from lesample.domains.grocery import Action, read_hypothesis
 from tests.conftest import DATA, ROOT, run_cli
 
@@ -79,7 +80,7 @@ def test_loop_writes_its_record(tmp_path):
     out = tmp_path / "run.json"
     result = run_cli("loop", "--scene", "s2", "--entropy", "0.4", "--seed", "1", "--json-out", out)
     assert result.returncode == 0, result.stderr
-    record = json.loads(out.read_text())
+    record = RunRecord.from_dict(json.loads(out.read_text()), str(out))
     assert record.result["success"] and record.seed == 1
     assert (record.sim, record.perception) == ("pybullet", "detector")  # the defaults
     assert "success" in result.stdout and "plan calls" in result.stdout
