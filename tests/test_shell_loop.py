@@ -163,10 +163,12 @@ def test_the_live_view_logs_every_event_and_shows_something_at_once():
     text = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", out)
     assert "starting" in text.split("perceived")[0]  # the first frame, before any work
     # each event is printed once, as a line of the log (the live region is redrawn)
-    for line in ("perceived 8 objects", "expected tuna_fish_can: mistake 1", "(pick o6)"):
-        logged = [ln for ln in text.replace("\r", "\n").split("\n") if line in ln
-                  and not re.match(r"^[✓› ]?\s*\d+\. ", ln)]  # not the plan window's lines
-        assert len(logged) == 1, (line, logged)
+    lines = [ln for ln in text.replace("\r", "\n").split("\n")
+             if not re.match(r"^[✓› ]?\s*\d+\. ", ln)]  # not the plan window's lines
+    for pattern in (r"perceived 8 objects", r"expected \w+: mistake 1\b", r"expected \w+: mistake 2\b",
+                    r"\(pick o6\)"):
+        logged = [ln for ln in lines if re.search(pattern, ln)]
+        assert len(logged) == 1, (pattern, logged)
     assert "goal reached" in text
 
 
