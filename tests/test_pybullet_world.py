@@ -258,7 +258,7 @@ def test_a_20_item_episode_packs_every_item_physically():
         scene="s6", entropy=0.4, seed=1, sim="pybullet", perception="detector",
         planner=PlannerOptions(search="lazy_greedy([ff()], preferred=[ff()])", inprocess=True,
                                time_limit=60.0)))
-    result = record["result"]
+    result = record.result
     assert result["success"], (result["stop_reason"], result["arrangement_errors"])
     assert result["items_packed"] == 20 and result["arrangement_errors"] == []
 

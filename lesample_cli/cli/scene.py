@@ -7,12 +7,15 @@ import click
 from lesample.cli.common import EXIT_CODES_EPILOG, output_option
 
 
-@click.group(epilog=EXIT_CODES_EPILOG)
-def scene() -> None:
+@click.group(epilog=EXIT_CODES_EPILOG, invoke_without_command=True)
+@click.pass_context
+def scene(ctx: click.Context) -> None:
     """Scene files (the YAML that 'loop --scene' and 'perceive --scene' read).
 
     Example:  lesample scene generate --items 20 --heavy 9 --slots 3x3 --stacks 3 --seed 1 -o s20.yaml
     """
+    if ctx.invoked_subcommand is None:  # nothing asked: the help, as for --help (exit 0)
+        click.echo(ctx.get_help())
 
 
 @scene.command(epilog=EXIT_CODES_EPILOG)
