@@ -14,6 +14,10 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from lesample.core.catalogue import ItemClass
 
 # The robot: Digit's pelvis stands about 1.00 m above the floor (shared/reference/FACTS.md).
 PELVIS_HEIGHT = 1.00
@@ -150,3 +154,13 @@ HEAD_CAMERA_EYE = (0.05, 0.0, 1.60)
 HEAD_CAMERA_TARGET = (0.37, 0.0, TABLE_TOP_Z)
 HEAD_CAMERA_FOV = 75.0  # vertical field of view, degrees
 IMAGE_SIZE = (640, 480)  # width, height
+
+
+def footprint(item: "ItemClass", yaw: float) -> tuple[float, float]:
+    """Half extents along x and y of ``item`` turned by ``yaw`` (the table and the tote's
+    placements and the scene layout share it)."""
+    sx, sy, _ = item.size
+    if item.shape == "cylinder":
+        return sx / 2, sy / 2
+    c, s = abs(math.cos(yaw)), abs(math.sin(yaw))
+    return (c * sx + s * sy) / 2, (s * sx + c * sy) / 2

@@ -20,15 +20,6 @@ PLACE_SAMPLES = 40  # placement poses sampled per place
 MARGIN = 0.015  # m: clearance kept from tote walls and neighbours when sampling places
 
 
-def footprint(item: ItemClass, yaw: float) -> tuple[float, float]:
-    """Half extents along x and y of ``item`` turned by ``yaw``."""
-    sx, sy, _ = item.size
-    if item.shape == "cylinder":
-        return sx / 2, sy / 2
-    c, s = abs(math.cos(yaw)), abs(math.sin(yaw))
-    return (c * sx + s * sy) / 2, (s * sx + c * sy) / 2
-
-
 def _yaws(item: ItemClass, yaw: float, room: tuple[float, float]) -> list[float]:
     """Axis-aligned yaws, nearest to ``yaw`` first, at which ``item`` fits half extents
     ``room``; the item's own yaw for a cylinder."""
@@ -36,7 +27,7 @@ def _yaws(item: ItemClass, yaw: float, room: tuple[float, float]) -> list[float]
         return [yaw]
     options = sorted((0.0, math.pi / 2, -math.pi / 2, math.pi),
                      key=lambda a: abs((a - yaw + math.pi) % (2 * math.pi) - math.pi))
-    fits = [a for a in options if all(f <= r for f, r in zip(footprint(item, a), room))]
+    fits = [a for a in options if all(f <= r for f, r in zip(layout.footprint(item, a), room))]
     return fits[:1] or [yaw]
 
 
@@ -50,7 +41,7 @@ def slot_spots(stage: Stage, slot: int, item: ItemClass, yaw: float, rng):
     """Anywhere in the slot's cell where the held item fits."""
     room = np.array(layout.slot_size(stage.box_slots)) / 2 - MARGIN
     yaw = _yaws(item, yaw, tuple(room))[0]
-    slack = room - footprint(item, yaw)
+    slack = room - layout.footprint(item, yaw)
     for x, y in _in_rect(rng, slot_centres(stage)[slot - 1], slack, PLACE_SAMPLES):
         yield x, y, layout.box_floor_z(), yaw
 
@@ -61,7 +52,7 @@ def top_spots(stage: Stage, below: str, item: ItemClass, yaw: float, rng):
     lo, hi = stage.aabb(below)
     centre, half = (lo[:2] + hi[:2]) / 2, (hi[:2] - lo[:2]) / 8
     yaw = _yaws(item, yaw, tuple((hi[:2] - lo[:2]) / 2))[0]
-    fx, fy = footprint(item, yaw)
+    fx, fy = layout.footprint(item, yaw)
     x0, x1, y0, y1 = stage.tote_inner()
     for x, y in _in_rect(rng, centre, half, PLACE_SAMPLES):
         if x0 + fx + MARGIN <= x <= x1 - fx - MARGIN and y0 + fy + MARGIN <= y <= y1 - fy - MARGIN:
@@ -72,7 +63,7 @@ def table_spots(stage: Stage, item: ItemClass, yaw: float, held: str, near, rng)
     """Free table anywhere on the table top (the robot walks to reach it), clear of every
     other item and of the tote by MARGIN, the spots nearest ``near`` (world x, y: the
     holding arm's shoulder) first."""
-    fx, fy = footprint(item, yaw)
+    fx, fy = layout.footprint(item, yaw)
     x0, x1, y0, y1 = stage.tote_inner()
     wall = layout.BOX_WALL + MARGIN
     table = stage.table_top

@@ -17,7 +17,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from lesample.core.catalogue import Catalogue, ItemClass, default_catalogue
+from lesample.core.catalogue import Catalogue, default_catalogue
 from lesample.core.scene import Scene, SceneItem
 from lesample.core.scenegraph import TABLE
 from lesample.errors import FormatError
@@ -26,14 +26,6 @@ from lesample.sim import layout, stance
 GAP = 0.03  # m between two stacks' footprints on the table (room for the cup's approach)
 TOTE_GAP = 0.03  # m between a table item and the tote's outer wall
 VIEW_MARGIN = 12  # pixels: a footprint corner keeps this far inside the head camera's image
-
-
-def footprint(item: ItemClass, yaw: float) -> tuple[float, float]:
-    sx, sy, _ = item.size
-    if item.shape == "cylinder":
-        return sx / 2, sy / 2
-    c, s = abs(math.cos(yaw)), abs(math.sin(yaw))
-    return (c * sx + s * sy) / 2, (s * sx + c * sy) / 2
 
 
 def reachable(point, n_slots: int) -> bool:
@@ -60,7 +52,7 @@ def _tote_rect(scene: Scene):
 def layout_error(scene: Scene, item: SceneItem, catalogue: Catalogue) -> str | None:
     """What is wrong with where table item ``item`` stands, or None."""
     x, y, z = layout.table_to_world(item.xy or (0.0, 0.0))
-    hx, hy = footprint(catalogue[item.cls], item.yaw)
+    hx, hy = layout.footprint(catalogue[item.cls], item.yaw)
     table = layout.table(scene.box_slots)
     where = f"item {item.id} at xy [{item.xy[0]:.2f}, {item.xy[1]:.2f}]" if item.xy else \
         f"item {item.id} (no xy)"
@@ -132,8 +124,8 @@ def physical_layout(scene: Scene, seed: int = 0, catalogue: Catalogue | None = N
         items = stack(base)
         for _ in range(tries):
             yaw = float(rng.choice([0.0, math.pi / 2]))
-            hx = max(footprint(catalogue[i.cls], yaw)[0] for i in items)
-            hy = max(footprint(catalogue[i.cls], yaw)[1] for i in items)
+            hx = max(layout.footprint(catalogue[i.cls], yaw)[0] for i in items)
+            hy = max(layout.footprint(catalogue[i.cls], yaw)[1] for i in items)
             x = rng.uniform(cx - sx / 2 + hx + 0.01, cx + sx / 2 - hx - 0.01)
             y = rng.uniform(cy - sy / 2 + hy + 0.01, cy + sy / 2 - hy - 0.01)
             if any(abs(x - px) < hx + phx + GAP and abs(y - py) < hy + phy + GAP
