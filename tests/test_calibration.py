@@ -81,3 +81,11 @@ def test_weightwise_learns_across_episodes_through_the_loop(tmp_path):
                        "-q")
         assert done.returncode == 0, done.stderr
     assert json.loads(path.read_text())["observations"] == 16  # 8 picks an episode
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-0.1", "1.5"])
+def test_a_wrong_top_share_out_of_range_is_one_line(value):
+    result = run_cli("loop", "--scene", "s1", "-H", "0.3", "--sim", "symbolic", "--wrong-top",
+                     value, "-q")
+    assert result.returncode == 2 and result.stderr.count("\n") == 1, result.stderr
+    assert "--wrong-top" in result.stderr and "internal error" not in result.stderr

@@ -110,7 +110,7 @@ noise_option = click.option("--noise", type=click.Choice(NOISE_MODELS), default=
                                  "mass to random wrong classes, calibrated draws the true class "
                                  "from the belief, swap swaps the top two classes of a share "
                                  "--wrong-top of the objects, then smooths.")
-wrong_top_option = click.option("--wrong-top", type=click.FloatRange(0.0, 1.0), default=None,
+wrong_top_option = click.option("--wrong-top", type=Finite(0.0, 1.0), default=None,
                                 help="The chance that an object's top two confidences swap "
                                      "before entropy is added (default 0.5 for --noise swap, 0 "
                                      "otherwise).")
