@@ -31,6 +31,10 @@ log = logging.getLogger("lesample.process")
 PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 _libc = ctypes.CDLL(None, use_errno=True) if sys.platform.startswith("linux") else None
 _live: set[int] = set()  # process groups of the children running now
+# While a child is being started and registered, a termination signal waits: handled inside
+# Popen (after the fork) it would leave a child that neither _live nor the reaper knows of.
+_starting = 0
+_deferred: list[int] = []
 
 # Kills the registered process groups once lesample's end of its stdin closes; ignores the
 # signals a terminal or `timeout` sends, so that it is there to do so.
@@ -87,6 +91,8 @@ class Terminated(KeyboardInterrupt):
 def raise_on_termination(*signums: int) -> None:
     """Turn SIGTERM and SIGHUP (or ``signums``) into a Terminated exception."""
     def handler(signum, frame):
+        if _defer(signum):
+            return
         raise Terminated(signum)
 
     for signum in signums or (signal.SIGTERM, signal.SIGHUP):
@@ -97,11 +103,43 @@ def exit_on_termination() -> None:
     """On SIGTERM or SIGHUP, kill the children running now and exit at once, quietly (for a
     worker process, whose parent reports the interruption)."""
     def handler(signum, frame):
+        if _defer(signum):
+            return
         _kill_all()
         os._exit(128 + signum)
 
     for signum in (signal.SIGTERM, signal.SIGHUP):
         signal.signal(signum, handler)
+
+
+def _defer(signum: int) -> bool:
+    """In a handler: keep ``signum`` for later if a child is being started now."""
+    if _starting:
+        _deferred.append(signum)
+        return True
+    return False
+
+
+def _start(argv: list[str], **kwargs) -> subprocess.Popen:
+    """Popen, with the child registered (for _kill_all and the reaper); a termination signal
+    that came meanwhile is acted on by ``_deferred_signal``, once the caller can clean up."""
+    global _starting
+    _starting += 1
+    try:
+        proc = subprocess.Popen(argv, start_new_session=True, **kwargs)
+        _live.add(proc.pid)
+        _reaper.tell(f"+{proc.pid}")
+    finally:
+        _starting -= 1
+    return proc
+
+
+def _deferred_signal() -> None:
+    """Act now on a termination signal that came while a child was being started."""
+    if _deferred and not _starting:
+        signum = _deferred[-1]
+        _deferred.clear()
+        signal.raise_signal(signum)
 
 
 def die_with_parent(signum: int = signal.SIGKILL, parent: int | None = None) -> None:
@@ -164,13 +202,11 @@ def run(argv: list[str], *, cwd: str | None = None, time_limit: float | None = N
     log.debug("run: %s (cwd=%s, time=%s s, memory=%s MB)", shlex.join(argv), cwd, time_limit,
               memory_limit_mb)
     start = time.perf_counter()
-    proc = subprocess.Popen(argv, cwd=cwd, stdin=subprocess.PIPE if stdin is not None else
-                            subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, start_new_session=True,
-                            preexec_fn=_limit_memory(memory_limit_mb))
-    _live.add(proc.pid)
-    _reaper.tell(f"+{proc.pid}")
+    proc = _start(argv, cwd=cwd, stdin=subprocess.PIPE if stdin is not None else
+                  subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                  preexec_fn=_limit_memory(memory_limit_mb))
     try:
+        _deferred_signal()
         out, err = proc.communicate(stdin, timeout=time_limit)
         code: int | None = proc.returncode
     except subprocess.TimeoutExpired:

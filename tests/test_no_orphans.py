@@ -16,7 +16,7 @@ import pytest
 
 from lesample import errors
 from tests.conftest import run_cli
-from tests.processes import downward_processes
+from tests.processes import downward_processes, processes_mentioning
 
 LESAMPLE = [sys.executable, "-m", "lesample"]
 
@@ -82,10 +82,6 @@ def test_timeout_sigterm_to_bench_leaves_no_planner_and_no_worker(scene20, tmp_p
     assert downward_processes(str(tmp_path / "r.jsonl")) == []
 
 
-@pytest.mark.xfail(reason="flaky: at times the bench waits on its other worker's endless "
-                          "search after one worker is killed (seen twice at 23:30 on 2026-12-14, "
-                          "passed in the CI run before); to be fixed, see the closing note",
-                   strict=False)
 def test_a_killed_bench_worker_takes_its_planner_with_it(scene20, tmp_path):
     search = slow(987620)
     proc = start(["bench", "--methods", "lesample,ffreplan", "--scenes", scene20,
@@ -145,3 +141,32 @@ def test_a_killed_bench_takes_its_workers_and_their_planners_with_it(scene20, tm
             Path(f"/proc/{worker}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z":
         time.sleep(0.05)
     assert survivors(search) == []
+
+
+def test_a_signal_while_a_child_starts_still_ends_the_child(monkeypatch):
+    """SIGTERM arriving inside Popen (after the fork, before lesample knows the child) waits
+    until the child is registered, then ends it: no unknown survivor."""
+    from lesample.fd_wrapper import process
+
+    real = subprocess.Popen
+    started = []
+
+    def popen_then_sigterm(*args, **kwargs):
+        child = real(*args, **kwargs)
+        started.append(child)
+        os.kill(os.getpid(), signal.SIGTERM)  # handled at once, here in the main thread
+        return child
+
+    previous = signal.getsignal(signal.SIGTERM), signal.getsignal(signal.SIGHUP)
+    process.raise_on_termination()
+    monkeypatch.setattr(process.subprocess, "Popen", popen_then_sigterm)
+    try:
+        with pytest.raises(process.Terminated):
+            process.run(["sleep", "987660"])
+    finally:
+        signal.signal(signal.SIGTERM, previous[0])
+        signal.signal(signal.SIGHUP, previous[1])
+    assert started and started[0].poll() is not None  # killed, and reaped
+    assert started[0].pid not in process._live
+    time.sleep(0.3)
+    assert processes_mentioning("sleep 987660") == []

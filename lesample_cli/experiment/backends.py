@@ -62,17 +62,21 @@ def _worker_start(parent: int) -> None:
 
 
 def _end_workers(pool: ProcessPoolExecutor, grace: float = 5.0) -> None:
-    """SIGTERM to every worker (each kills its planner on the way out), then wait for them."""
+    """SIGTERM to every worker (each kills its planner on the way out), SIGKILL to any still
+    there after ``grace`` seconds, and only then the pool's shutdown: once a worker has died,
+    the pool's own thread joins the others while holding the lock that shutdown takes, so a
+    worker that outlived SIGTERM would hang the bench there."""
     processes = list((getattr(pool, "_processes", None) or {}).values())
     for proc in processes:
         if proc.is_alive():
             proc.terminate()
-    pool.shutdown(wait=False, cancel_futures=True)
     deadline = time.monotonic() + grace
     for proc in processes:
         proc.join(max(deadline - time.monotonic(), 0.0))
         if proc.is_alive():
             proc.kill()
+            proc.join(grace)
+    pool.shutdown(wait=False, cancel_futures=True)
 
 
 def run_ray(protocol: ExperimentProtocol, specs: list[EpisodeSpec], address: str,
