@@ -39,15 +39,19 @@ def goals(world: PybulletWorld, arm) -> list[np.ndarray]:
     return out
 
 
-def motion_times(scene: str, seed: int) -> tuple[list[float], int]:
+def motion_times(scene: str, seed: int) -> tuple[list[float], int, int]:
+    """Each motion's planning time, how many found no path, and how many were straight (the
+    segment itself free: no RRTConnect search)."""
     world = PybulletWorld(load_scene(scene), seed=seed)
-    times, failed = [], 0
+    times, failed, straight = [], 0, 0
     try:
         for arm in world.robot.arms.values():
             targets = goals(world, arm)
             legs = [(arm.home(), t) for t in targets] + [
                 (a, b) for a, b in zip(targets, targets[1:])] + [(t, arm.home()) for t in targets]
             for start, goal in legs:
+                straight += world.hands.checker(arm).edge_valid(start, goal)
+                world.hands.checker(arm).valid(start)
                 tick = time.perf_counter()
                 path = birrt(world.hands.checker(arm), start, goal)
                 times.append(time.perf_counter() - tick)
@@ -55,7 +59,7 @@ def motion_times(scene: str, seed: int) -> tuple[list[float], int]:
             world.hands.restore(arm)
     finally:
         world.close()
-    return times, failed
+    return times, failed, straight
 
 
 def main() -> None:
@@ -65,10 +69,10 @@ def main() -> None:
     args = parser.parse_args()
     by_size: dict[int, list[float]] = {}
     for scene in args.scenes.split(","):
-        times, failed = motion_times(scene, args.seed)
+        times, failed, straight = motion_times(scene, args.seed)
         ms = sorted(1000 * t for t in times)
         by_size.setdefault(len(load_scene(scene).items), []).extend(ms)
-        print(f"{scene}: {len(ms)} motions ({failed} without a path), median "
+        print(f"{scene}: {len(ms)} motions ({failed} without a path, {straight} straight), median "
               f"{statistics.median(ms):.1f} ms, p90 {ms[int(0.9 * (len(ms) - 1))]:.1f} ms, "
               f"max {ms[-1]:.1f} ms")
     for size, ms in sorted(by_size.items()):

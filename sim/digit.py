@@ -164,10 +164,13 @@ def build_digit(client: int) -> Digit:
     return Digit(client, _torso(client), {s: _arm(client, s) for s in ("left", "right")})
 
 
+JOINTS = (0, 1, 2, 3)  # an arm's revolute joints, shoulder to wrist
+
+
 def set_joints(client: int, arm: Arm, q, velocities=None) -> None:
-    for j in range(4):
-        v = 0.0 if velocities is None else float(velocities[j])
-        p.resetJointState(arm.body, j, float(q[j]), v, physicsClientId=client)
+    v = (0.0,) * 4 if velocities is None else velocities
+    p.resetJointStatesMultiDof(arm.body, JOINTS, [[float(x)] for x in q[:4]],
+                               [[float(x)] for x in v[:4]], physicsClientId=client)
 
 
 def joints(client: int, arm: Arm) -> np.ndarray:

@@ -8,7 +8,8 @@ import pytest
 
 from lesample.core.scene import load_scene
 from lesample.sim import digit
-from lesample.sim.motion import CHECK_STEP, birrt, path_states, time_parameterize
+from lesample.sim.motion import (CHECK_STEP, birrt, bisection_order, only_the_arm_collides,
+                                 path_states, time_parameterize)
 from lesample.sim.pybullet_world import PybulletWorld
 
 
@@ -96,5 +97,41 @@ def test_no_path_into_the_table():
         inside = _into_table(arm)
         assert birrt(w.hands.checker(arm), arm.home(), inside, time_limit=0.2) is None
         p.stepSimulation(physicsClientId=w.client)
+    finally:
+        w.close()
+
+
+def test_bisection_order_checks_every_state_once_end_first():
+    for n in range(1, 40):
+        order = bisection_order(n)
+        assert sorted(order) == list(range(1, n + 1))
+        assert order[0] == n
+    assert bisection_order(8)[:3] == [8, 4, 2]
+
+
+def _contacts(client, body):
+    p.performCollisionDetection(physicsClientId=client)
+    return {c[2] for c in p.getContactPoints(bodyA=body, physicsClientId=client)}
+
+
+def test_planning_skips_only_the_contacts_the_arm_does_not_need():
+    """Inside only_the_arm_collides the arm still meets the table, and items no longer touch
+    what they rest on; after it, they do again, and the scene stands as it stood."""
+    w = PybulletWorld(load_scene("s1"))
+    try:
+        arm = w.robot.arms["right"]
+        checker = w.hands.checker(arm)
+        item = next(iter(w.bodies.values()))
+        resting = _contacts(w.client, item)
+        assert resting  # an item on the table touches it
+        before = p.getBasePositionAndOrientation(item, physicsClientId=w.client)[0]
+        with only_the_arm_collides(checker):
+            assert not checker.valid(_into_table(arm))
+            assert _contacts(w.client, item) == set()
+        assert _contacts(w.client, item) == resting
+        for _ in range(240):
+            p.stepSimulation(physicsClientId=w.client)
+        after = p.getBasePositionAndOrientation(item, physicsClientId=w.client)[0]
+        assert np.linalg.norm(np.subtract(after, before)) < 1e-3
     finally:
         w.close()
