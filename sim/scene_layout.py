@@ -17,13 +17,15 @@ from dataclasses import replace
 
 import numpy as np
 
-from lesample.core.catalogue import Catalogue, default_catalogue
+from lesample.core.catalogue import Catalogue, ItemClass, default_catalogue
 from lesample.core.scene import Scene, SceneItem
 from lesample.core.scenegraph import TABLE
 from lesample.errors import FormatError
 from lesample.sim import layout, stance
 
 GAP = 0.03  # m between two stacks' footprints on the table (room for the cup's approach)
+OVERHANG = 0.02  # m a side: the most an item may stand out over the one it rests on
+PHYSICAL_SLOTS = 9  # the largest tote the physical world is built for (the authors' 3 x 3)
 TOTE_GAP = 0.03  # m between a table item and the tote's outer wall
 VIEW_MARGIN = 12  # pixels: a footprint corner keeps this far inside the head camera's image
 
@@ -175,3 +177,72 @@ def generate(name: str, n_items: int = 20, n_heavy: int = 9, slots: int = 9, sta
                 break
     items = tuple(SceneItem(o, str(classes[k]), support[o]) for k, o in enumerate(ids))
     return physical_layout(Scene(name, items, slots), seed, catalogue)
+
+
+def fits_on(top: ItemClass, base: ItemClass) -> bool:
+    """Whether ``top`` stands on ``base``: sorted side by sorted side, no more than OVERHANG
+    wider a side."""
+    return all(t <= b + 2 * OVERHANG for t, b in zip(sorted(top.size[:2]), sorted(base.size[:2])))
+
+
+def stable_stacks(scene: Scene, catalogue: Catalogue) -> Scene:
+    """``scene`` with each table stack reordered largest footprint at the bottom, and split
+    (the rest standing on the table) where an item would not stand on the one below it."""
+    above = {i.on: i.id for i in scene.items}
+    support = {}
+    for base in (i for i in scene.items if i.on == TABLE):
+        stack, obj = [], base.id
+        while obj is not None:
+            stack.append(scene.item(obj))
+            obj = above.get(obj)
+        stack.sort(key=lambda i: -float(np.prod(catalogue[i.cls].size[:2])))
+        below = None
+        for item in stack:
+            fits = below is not None and fits_on(catalogue[item.cls], catalogue[below.cls])
+            support[item.id] = below.id if fits else TABLE
+            below = item
+    items = tuple(replace(i, on=support.get(i.id, i.on), xy=None, yaw=0.0)
+                  if i.id in support else i for i in scene.items)
+    return replace(scene, items=items)
+
+
+def settles_as_written(scene: Scene) -> bool:
+    """Whether the physical world, once it has settled ``scene``, reads back its own scene
+    graph with nothing fallen."""
+    from lesample.sim.pybullet_world import PybulletWorld
+
+    world = PybulletWorld(scene)
+    try:
+        return world.graph == scene.graph and not [e for e in world.judge() if "fell" in e]
+    finally:
+        world.close()
+
+
+def physical_scene(scene: Scene, seed: int, catalogue: Catalogue | None = None,
+                   attempts: int = 20) -> tuple[Scene, int]:
+    """A physical version of the symbolic ``scene``: stacks that stand (``stable_stacks``),
+    laid out by ``physical_layout``, and kept only when ``settles_as_written``; the layout
+    seeds are ``seed``, ``seed + 1``, ... Returns the scene and the layout seed used;
+    FormatError when no attempt stands or fits."""
+    catalogue = catalogue or default_catalogue()
+    if scene.box_slots > PHYSICAL_SLOTS:
+        raise FormatError(f"the physical world's tote holds at most {PHYSICAL_SLOTS} slots, "
+                          f"not {scene.box_slots}", source=f"scene {scene.name}")
+    rows, cols = layout.slot_grid(scene.box_slots)
+    if scene.box_grid is not None and tuple(scene.box_grid) != (rows, cols):
+        raise FormatError(f"the physical tote for {scene.box_slots} slots is {rows}x{cols}, "
+                          f"not {scene.box_grid[0]}x{scene.box_grid[1]}",
+                          source=f"scene {scene.name}")
+    stacked = stable_stacks(scene, catalogue)
+    why = "no layout was tried"
+    for layout_seed in range(seed, seed + attempts):
+        try:
+            laid = physical_layout(stacked, layout_seed, catalogue)
+        except FormatError as err:
+            why = str(err).split(": ", 1)[-1]
+            continue
+        if settles_as_written(laid):
+            return laid, layout_seed
+        why = "a stack did not stand in the simulator"
+    raise FormatError(f"no physical layout in {attempts} tries ({why})",
+                      source=f"scene {scene.name}")

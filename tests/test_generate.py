@@ -111,6 +111,9 @@ def test_the_command_writes_a_scene_the_loop_runs(tmp_path):
     (["--items", "10", "--stacks", "5"], "--stacks 5"),
     (["--items", "10", "--stacks", "0"], "--stacks 0"),
     (["--items", "10", "--seed", "-1"], "--seed -1"),
+    (["--items", "10", "--heavy", "4", "--slots", "1x4", "--physical"],
+     "--slots 1x4 with --physical: the physical tote for 4 slots is 2x2"),
+    (["--items", "20", "--slots", "4x4", "--physical"], "at most 9 slots"),
 ])
 def test_out_of_range_is_one_line_and_no_file(tmp_path, args, fragment):
     out = tmp_path / "scene.yaml"
@@ -136,3 +139,30 @@ def test_the_readmes_scale_example_runs(tmp_path):
                           env={"PATH": f"{Path(sys.executable).parent}:/usr/bin:/bin"})
     assert done.returncode == 0, done.stderr
     assert "success" in done.stdout and "yes" in done.stdout
+
+
+@pytest.mark.parametrize("args", [
+    ["--items", "20", "--heavy", "9", "--slots", "3x3", "--stacks", "3", "--seed", "1"],
+    ["--items", "8", "--heavy", "4", "--slots", "2x2", "--stacks", "2", "--seed", "3"],
+])
+def test_a_physical_scene_stands_on_the_table_within_reach(tmp_path, catalogue, args):
+    """--physical: every stack stands (each item no wider than the one below, and the
+    simulator settles it as written), every table item is on the table and within reach."""
+    from lesample.sim.scene_layout import check_layout, fits_on, settles_as_written
+
+    out = tmp_path / "scene.yaml"
+    done = run_cli("scene", "generate", *args, "--physical", "-o", out)
+    assert done.returncode == 0, done.stderr
+    scene = load_scene(str(out))
+    assert len(scene.items) == int(args[1])
+    assert sum(catalogue[i.cls].heavy for i in scene.items) == int(args[3])
+    check_layout(scene, catalogue)
+    for item in scene.items:
+        if item.on == "table":
+            assert item.xy is not None
+        else:
+            assert item.xy is None
+            assert fits_on(catalogue[item.cls], catalogue[scene.item(item.on).cls])
+    assert settles_as_written(scene)
+    again = run_cli("scene", "generate", *args, "--physical", "-o", "-")
+    assert again.stdout == out.read_text()  # the seed decides everything

@@ -30,13 +30,20 @@ def scene(ctx: click.Context) -> None:
                    "drawn from 1..this).")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of every choice.")
 @click.option("--name", default=None, help="The scene's name [default: generated-N-SEED].")
+@click.option("--physical", is_flag=True,
+              help="Lay it out for the physical world: stacks reordered (or split) to stand, "
+                   "positions on the table within reach and in the head camera's view, clear "
+                   "of each other, kept only when the simulator settles it as written "
+                   "(up to 9 slots; a few seconds).")
 @output_option(help="Scene YAML ('-' for stdout).")
 def generate(items: int, heavy: int | None, slots: str, stacks: int, seed: int,
-             name: str | None, output: str) -> None:
+             name: str | None, physical: bool, output: str) -> None:
     """Write a random scene that is valid and solvable: heavy items at most one per box
     slot, and at least one for the light items to rest on.
 
     Example:  lesample scene generate --items 50 --heavy 9 --slots 3x3 --stacks 4 --seed 2 -o s50.yaml
+
+    Example:  lesample scene generate --items 20 --heavy 9 --slots 3x3 --stacks 3 --seed 1 --physical -o s20.yaml
     """
     from lesample.core.catalogue import default_catalogue
     from lesample.core.generate import SceneSpec, generate as generate_scene, parse_slots
@@ -45,15 +52,38 @@ def generate(items: int, heavy: int | None, slots: str, stacks: int, seed: int,
     from lesample.sim import layout
 
     grid = parse_slots(slots)
+    if physical:
+        _check_physical_grid(slots, grid, layout)
     if heavy is None:
         heavy = max(1, min(round(items * 9 / 20), grid[0] * grid[1], items))
     spec = SceneSpec(items, heavy, grid, stacks, seed)
     catalogue = default_catalogue()
     made = generate_scene(spec, catalogue, _table_area(layout), name)
-    parse_scene(scene_dict(made), "<generated>", catalogue)  # the reader's own checks
     header = (f"# Generated: lesample scene generate --items {items} --heavy {heavy} "
-              f"--slots {grid[0]}x{grid[1]} --stacks {stacks} --seed {seed}\n")
+              f"--slots {grid[0]}x{grid[1]} --stacks {stacks} --seed {seed}"
+              f"{' --physical' if physical else ''}\n")
+    if physical:
+        from lesample.sim.scene_layout import check_layout, physical_scene
+
+        made, layout_seed = physical_scene(made, seed, catalogue)
+        check_layout(made, catalogue)
+        header += f"# Physical layout: seed {layout_seed}; positions in the table frame, metres.\n"
+    parse_scene(scene_dict(made), "<generated>", catalogue)  # the reader's own checks
     write_text(output, header + dump_scene(made))
+
+
+def _check_physical_grid(text: str, grid: tuple[int, int], layout) -> None:
+    from lesample.errors import BadArgument
+    from lesample.sim.scene_layout import PHYSICAL_SLOTS
+
+    count = grid[0] * grid[1]
+    if count > PHYSICAL_SLOTS:
+        raise BadArgument(f"--slots {text} with --physical: the physical world's tote has at "
+                          f"most {PHYSICAL_SLOTS} slots")
+    rows, cols = layout.slot_grid(count)
+    if (rows, cols) != tuple(grid):
+        raise BadArgument(f"--slots {text} with --physical: the physical tote for {count} "
+                          f"slots is {rows}x{cols}")
 
 
 def _table_area(layout):
