@@ -226,7 +226,7 @@ class PybulletWorld:
             if self.recorder is not None:
                 self.recorder.close()
             if self.snapshot:
-                write_snapshot(self.client, self.snapshot, self.stage.box_xy)
+                write_snapshot(self.client, self.snapshot, self.stage.box_xy, self.stage.box_slots)
         finally:
             if p.isConnected(self.client):
                 p.disconnect(self.client)

@@ -3,6 +3,8 @@ software renderer into an .mp4 (imageio-ffmpeg) or a .gif, and a PNG of the pack
 
 from __future__ import annotations
 
+import math
+
 import os
 
 import imageio.v2 as imageio
@@ -20,6 +22,8 @@ SIZE = (480, 360)  # width, height
 # A view from the front left, above the table, taking in the robot, the table and the tote.
 EYE, TARGET = (1.35, 0.85, 1.75), (0.30, 0.0, 0.95)
 SNAPSHOT_EYE_HEIGHT = 0.9  # m above the table top, looking straight down into the tote
+SNAPSHOT_FOV = 45.0  # degrees
+SNAPSHOT_MARGIN = 0.04  # m of table seen beyond the tote's rim, at least
 
 
 def render(client: int, eye, target, size=SIZE, up=(0, 0, 1), fov: float = 50.0) -> np.ndarray:
@@ -83,10 +87,15 @@ def with_text(image: np.ndarray, text: str) -> np.ndarray:
     return np.asarray(canvas)
 
 
-def write_snapshot(client: int, path: str, box_xy) -> None:
-    """The tote seen from straight above."""
+def write_snapshot(client: int, path: str, box_xy, box_slots: int = 4) -> None:
+    """The tote for ``box_slots`` seen from straight above, its rim inside the image with
+    SNAPSHOT_MARGIN to spare (the 3 x 3 tote needs a higher eye than the demo tote)."""
     _check_path(path, (".png",))
     x, y, z = layout.table_to_world(tuple(box_xy))
-    image = render(client, (x, y, z + SNAPSHOT_EYE_HEIGHT), (x, y, z), size=(480, 480),
-                   up=(1, 0, 0), fov=45.0)
+    outer = layout.tote(box_slots).outer
+    half_view = math.tan(math.radians(SNAPSHOT_FOV) / 2)
+    over_rim = (max(outer[:2]) / 2 + SNAPSHOT_MARGIN) / half_view
+    eye = max(SNAPSHOT_EYE_HEIGHT, outer[2] + over_rim)
+    image = render(client, (x, y, z + eye), (x, y, z), size=(480, 480),
+                   up=(1, 0, 0), fov=SNAPSHOT_FOV)
     write_bytes(path, imageio.imwrite("<bytes>", image, format="png"))  # lesample's one writer

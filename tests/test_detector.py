@@ -175,6 +175,18 @@ def test_one_object_per_support_and_per_slot():
     assert 1 in {k for _, k in slots.values()} and len({k for _, k in slots.values()}) == 2
 
 
+def test_every_slot_of_the_nine_slot_tote_is_in_the_box():
+    """The 3 x 3 tote is larger than the demo tote: an item in its corner slot is in the box,
+    in that slot (the far row lies beyond the 4-slot tote's walls)."""
+    corners = (1, 3, 7, 9)
+    for slot in corners:
+        x, y = layout.slot_centers(9)[slot - 1]
+        item = _cuboid("d", x, y, (0.06, 0.06, 0.05), layout.box_floor_z())
+        assert geometry.supports([item], 9) == {"d": ("box", slot)}
+    x, y = layout.slot_centers(9)[8]
+    assert not geometry.in_box(_cuboid("d", x, y, (0.06, 0.06, 0.05), layout.box_floor_z()), 4)
+
+
 # --- the segmenter's pieces, on synthetic maps ----------------------------------------------
 
 def test_core_targets_split_touching_instances():

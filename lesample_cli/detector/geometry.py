@@ -70,23 +70,25 @@ def _support_points(obj: Seen, other: Seen) -> int:
 IN_BOX_FRACTION = 0.6  # an instance is in the tote when this share of its points is
 
 
-def in_box(obj: Seen, box_xy=layout.BOX_CENTER) -> bool:
-    """Most of the instance's seen points lie inside the tote's walls, below its rim."""
-    cx, cy, _ = layout.table_to_world(tuple(box_xy))
-    hx = layout.BOX_OUTER[0] / 2 - layout.BOX_WALL
-    hy = layout.BOX_OUTER[1] / 2 - layout.BOX_WALL
+def in_box(obj: Seen, box_slots: int, box_xy=None) -> bool:
+    """Most of the instance's seen points lie inside the walls of the tote for
+    ``box_slots`` (the demo tote up to 8, the authors' 3 x 3 at 9), below its rim."""
+    tote = layout.tote(box_slots)
+    cx, cy, _ = layout.table_to_world(tuple(box_xy) if box_xy is not None else tote.center)
+    hx = tote.outer[0] / 2 - layout.BOX_WALL
+    hy = tote.outer[1] / 2 - layout.BOX_WALL
     p = obj.points
     inside = (np.abs(p[:, 0] - cx) < hx) & (np.abs(p[:, 1] - cy) < hy)
-    return obj.bottom < layout.TABLE_TOP_Z + layout.BOX_OUTER[2] and \
+    return obj.bottom < layout.TABLE_TOP_Z + tote.outer[2] and \
         np.count_nonzero(inside) >= IN_BOX_FRACTION * len(p)
 
 
-def _stack_candidates(objs: list[Seen]) -> list[tuple[int, str, str]]:
+def _stack_candidates(objs: list[Seen], box_slots: int) -> list[tuple[int, str, str]]:
     """(points, object, support) for every pair where the support shows enough surface just
     below the object's bottom; only a lower-topped instance may carry a higher one."""
     out = []
     for obj in objs:
-        fixed = layout.box_floor_z() if in_box(obj) else layout.TABLE_TOP_Z
+        fixed = layout.box_floor_z() if in_box(obj, box_slots) else layout.TABLE_TOP_Z
         if obj.bottom <= fixed + STACK_ABOVE:
             continue
         for other in objs:
@@ -103,13 +105,13 @@ def supports(objs: list[Seen], box_slots: int) -> dict[str, tuple[str, int | Non
     free slot). Supports cannot form a cycle, as a support's top is below its load's."""
     result: dict[str, tuple[str, int | None]] = {}
     carrying: set[str] = set()
-    for _, obj, below in _stack_candidates(objs):
+    for _, obj, below in _stack_candidates(objs, box_slots):
         if obj not in result and below not in carrying:
             result[obj], _ = (below, None), carrying.add(below)
     taken: set[int] = set()
     for obj in sorted((o for o in objs if o.name not in result), key=lambda o: o.bottom):
         x, y, _ = obj.center
-        if not in_box(obj) or len(taken) >= box_slots:
+        if not in_box(obj, box_slots) or len(taken) >= box_slots:
             result[obj.name] = ("table", None)
             continue
         slot = layout.slot_at(x, y, box_slots)
