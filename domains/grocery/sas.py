@@ -32,6 +32,16 @@ from lesample.core.scenegraph import BOX, HAND, TABLE, SceneGraph
 from lesample.domains.grocery.semantics import Action, apply, slot_name
 
 TABLE_V, HAND_V, PACKED_V, START_V = 0, 1, 2, 3  # values of an item's place
+# How many light items a slot's stack carries, counted up to LAYERS - 1 ("that many or more").
+# It never forbids a pack (each stack takes a pack-light at every count); it orders them:
+# Fast Downward's greedy search breaks ties between equally good successors by operator order,
+# and with one ``pack-light x @s`` per slot it put every light item on slot 1's stack, a
+# tower of 11 at 20 items that the physical tote (15 cm deep) cannot hold. Listing the packs
+# onto the least loaded stacks first, and the heavy items' operators before the light ones'
+# (so that the floor fills before the light items need it), spreads the light items over the
+# heavy ones, as the paper's authors' box does (light on heavy, then light on light:
+# AUTHORS.md).
+LAYERS = 3
 YES, NO = 0, 1
 FREE, EXT = 0, 1  # values of a slot's top: free, a plan-packed item; 2 + k: its k-th item
 EMPTY, FULL = 0, 1
@@ -64,6 +74,7 @@ class _Writer:
     domains: list[list[str]] = field(default_factory=list)
     init: list[int] = field(default_factory=list)
     ops: list[str] = field(default_factory=list)
+    layers: int = 0  # counted loads of a slot's stack (see LAYERS)
 
     def var(self, name: str, values: list[str], start: int) -> int:
         self.names.append(name)
@@ -86,20 +97,24 @@ def sas_task(graph: SceneGraph, heavy: Mapping[str, bool]) -> str:
     when each weighs as ``heavy`` says. Unit costs; no mutex groups, no axioms."""
     w = _Writer(graph, heavy)
     where = {o: s for s, chain in stacks(graph).items() for o in chain}
-    place = {o: _place_var(w, o) for o in graph.objects}
+    objects = sorted(graph.objects, key=lambda o: not heavy[o])  # heavy first: see LAYERS
+    place = {o: _place_var(w, o) for o in objects}
     packed = {o: w.var(f"packed-{o}", ["yes", "no"], YES if o in where else NO)
-              for o in graph.objects}
-    clear = {o: w.var(f"clear-{o}", ["yes", "no"], NO) for o in graph.objects
+              for o in objects}
+    clear = {o: w.var(f"clear-{o}", ["yes", "no"], NO) for o in objects
              if o not in where and not graph.is_clear(o)}
     chains = stacks(graph)
     top = {s: w.var(f"top-slot{s}", ["free", "packed"] + chains.get(s, []),
                     2 + len(chains[s]) - 1 if s in chains else FREE)
            for s in range(1, graph.box_slots + 1)}
     occupied = {s: w.var(f"occupied-slot{s}", ["no", "yes"], int(s in chains)) for s in top}
+    w.layers = LAYERS
+    layer = {s: w.var(f"layer-slot{s}", [f"{k}" for k in range(w.layers)],
+                      min(len(chains.get(s, [None])) - 1, w.layers - 1)) for s in top}
     hand = w.var("hand", ["empty", "full"], FULL if graph.held is not None else EMPTY)
-    for obj in graph.objects:
-        _item_operators(w, obj, place, packed, clear, top, occupied, hand, where, chains)
-    return _text(w, [packed[o] for o in graph.objects])
+    for obj in objects:
+        _item_operators(w, obj, place, packed, clear, top, occupied, layer, hand, where, chains)
+    return _text(w, [packed[o] for o in objects])
 
 
 def _place_var(w: _Writer, obj: str) -> int:
@@ -109,7 +124,7 @@ def _place_var(w: _Writer, obj: str) -> int:
                  {TABLE: TABLE_V, HAND: HAND_V}.get(below, START_V))
 
 
-def _item_operators(w: _Writer, x: str, place, packed, clear, top, occupied, hand, where,
+def _item_operators(w: _Writer, x: str, place, packed, clear, top, occupied, layer, hand, where,
                     chains) -> None:
     px, below = place[x], w.graph.support[x]
     own_clear = [(clear[x], YES)] if x in clear else []
@@ -128,12 +143,17 @@ def _item_operators(w: _Writer, x: str, place, packed, clear, top, occupied, han
         freed = [(clear[below], -1, YES)] if below in clear else []
         w.op(f"unstack {x} {below}", own_clear, take[:2] + freed)
     pack = [(px, HAND_V, PACKED_V), (hand, FULL, EMPTY), (packed[x], -1, YES)]
-    for s in top:
-        if w.heavy[x]:
+    if w.heavy[x]:
+        for s in top:
             w.op(f"pack-heavy {x} {slot_name(s)}", [],
                  pack + [(top[s], FREE, EXT), (occupied[s], 0, 1)])
-        else:
-            w.op(f"pack-light {x} @{s}", [(occupied[s], 1)], pack + [(top[s], -1, EXT)])
+        return
+    for k in range(w.layers):  # lowest layer first: see LAYERS
+        for s in top:
+            count = [(layer[s], k, k + 1)] if k + 1 < w.layers else []
+            full = [] if count else [(layer[s], k)]
+            w.op(f"pack-light {x} @{s}", [(occupied[s], 1)] + full,
+                 pack + [(top[s], -1, EXT)] + count)
 
 
 def _text(w: _Writer, goal: list[int]) -> str:
