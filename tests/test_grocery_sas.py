@@ -101,3 +101,20 @@ def test_the_lower_bound_is_the_optimal_length_on_random_states(catalogue, tmp_p
         assert bound <= optimal, (seed, bound, optimal)
         met += bound == optimal
     assert met >= 20
+
+
+@pytest.mark.parametrize("name", ["s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10"])
+def test_the_default_plan_spreads_light_items_over_the_heavy_ones(name, catalogue):
+    """Three layers in all, as the authors' box (AUTHORS.md): light on heavy, then light on
+    light; never a tower of every light item on one slot."""
+    from lesample.core.scene import load_scene
+    from lesample.loop.planning import TaskPlanner
+
+    scene = load_scene(name)
+    plan = TaskPlanner(catalogue=catalogue).solve(scene.graph, {i.id: i.cls for i in scene.items})
+    on = {a.args[0]: a.args[1] for a in plan if a.name == "pack-light"}
+
+    def light_below(obj: str) -> int:
+        return 0 if obj not in on else 1 + light_below(on[obj])
+
+    assert on and max(light_below(o) for o in on) <= 2
