@@ -89,3 +89,20 @@ def test_a_wrong_top_share_out_of_range_is_one_line(value):
                      value, "-q")
     assert result.returncode == 2 and result.stderr.count("\n") == 1, result.stderr
     assert "--wrong-top" in result.stderr and "internal error" not in result.stderr
+
+
+def test_a_look_that_confirms_the_plan_costs_no_plan_call():
+    """go_on: after picking an uncertain item whose weight is the planned one, the plan goes
+    on; the method decides again only when the weight is not. Same packing, fewer calls."""
+    fewer = 0
+    for seed in range(4):
+        config = dict(scene="s2", entropy=0.4, noise="smooth", seed=seed, recovery="put-back")
+        on = run_episode(EpisodeConfig(method="weightwise", **config)).result
+        off = run_episode(EpisodeConfig(method="weightwise", method_options={"go_on": False},
+                                        **config)).result
+        assert on["success"] and off["success"]
+        assert on["mistakes"] == off["mistakes"] == 0
+        assert on["wasted_actions"] <= off["wasted_actions"]
+        assert on["plan_calls"] <= off["plan_calls"]
+        fewer += on["plan_calls"] < off["plan_calls"]
+    assert fewer >= 2

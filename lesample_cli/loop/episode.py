@@ -290,6 +290,9 @@ class Episode:
                 break
             if _elsewhere(action, obs):
                 break  # the world placed it elsewhere (a blocked slot): replan from there
+            if decision.provisional and not validate(decision.provisional, action, obs,
+                                                     self.catalogue.heavy_classes):
+                break  # an unclaimed guess turned out otherwise: the method decides again
             if decision.commit is not None and k + 1 >= decision.commit:
                 break
             if self._left() <= 0:

@@ -37,6 +37,10 @@ class Decision:
     # hypothesis's (the plan depends on nothing else); an object missing from the hypothesis
     # is claimed nothing
     by_weight: bool = False
+    # weights (as classes) the plan assumed for objects the hypothesis claims nothing about:
+    # after such an object's pick the plan goes on only if the weight seen is this one; if not,
+    # the decision ends there (no mistake: nothing was claimed) and the method decides again
+    provisional: dict[str, str] | None = None
 
 
 class Method(Protocol):

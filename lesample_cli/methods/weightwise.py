@@ -9,8 +9,9 @@ detector's confidences on what the robot has seen in its hand (``core/calibratio
    and claims only weights: a pick whose class differs from the plan's but whose weight is the
    planned one is no mistake (``Decision.by_weight``).
 2. **Observe before committing.** An item whose planned weight is not near certain (calibrated
-   P < ``certainty``) is claimed nothing: the decision ends with its pick, and the next plan is
-   made with its class seen. So an uncertain item is never packed on a guess. Whatever it
+   P < ``certainty``) is claimed nothing, and is packed only once its class is seen in the
+   hand (rule 5: the plan goes on if the weight is the planned one, else the method decides
+   again with it seen). So an uncertain item is never packed on a guess. Whatever it
    turns out to be it can go straight into the box (a valid scene has a floor slot for every
    heavy item, and once anything is packed a light one has a top to rest on), except before
    anything is packed: then
@@ -22,10 +23,16 @@ detector's confidences on what the robot has seen in its hand (``core/calibratio
    each decision. ``calibration`` (a file from ``lesample loop --calibration``) starts it from
    earlier episodes.
 
+5. **Plan once for a look that confirms.** The plan assumes each uncertain item's more
+   probable weight (``Decision.provisional``, claimed nothing); after its pick the plan goes
+   on when the weight seen is that one, and the method decides again only when it is not.
+   The actions are those of deciding again after every look (the next plan would be made for
+   the same weights); only the plan calls are fewer.
+
 Options: ``certainty`` (0.95; 0 claims every weight and never looks first), ``calibration`` (a
 file to start from, or none), ``learn`` (true), ``save`` (a file the fit is written to after every
-label, or none), ``first`` (true: rule 3). bench/ablation.py measures each part. It sees only the belief
-and the observations.
+label, or none), ``first`` (true: rule 3), ``go_on`` (true: rule 5; false decides again after
+every look). bench/ablation.py measures each part. It sees only the belief and the observations.
 """
 
 from __future__ import annotations
@@ -43,7 +50,7 @@ from lesample.loop.world import Observation
 from lesample.methods.base import Decision, MethodContext
 
 DEFAULTS: dict[str, Any] = {"certainty": 0.95, "calibration": None, "learn": True, "save": None,
-                            "first": True}
+                            "first": True, "go_on": True}
 
 
 class WeightWise:
@@ -73,9 +80,12 @@ class WeightWise:
             actions = self.ctx.planner.solve(belief.graph, hypothesis)
         except UnsolvableError:
             raise NoPlanError("the most probable reachable weight assignment is unsolvable")
+        claimed = {o: c for o, c in hypothesis.items() if o in certain}
+        if self.options["go_on"]:  # past a look whose weight is the planned one
+            guessed = {o: c for o, c in hypothesis.items() if o not in certain}
+            return Decision(claimed, actions, None, by_weight=True, provisional=guessed)
         commit = next((k + 1 for k, a in enumerate(actions)
                        if a.is_pick and a.obj not in certain), None)
-        claimed = {o: c for o, c in hypothesis.items() if o in certain}
         return Decision(claimed, actions, commit, by_weight=True)
 
     def _first(self, belief: Belief, p_heavy: dict[str, float], certain: set[str],
@@ -87,9 +97,13 @@ class WeightWise:
         obj = max(clear, key=lambda o: (p_heavy[o], o))
         below = graph.support[obj]
         pick = Action("pick", (obj,)) if below == TABLE else Action("unstack", (obj, below))
-        if obj in certain and p_heavy[obj] >= 0.5 and graph.free_slots():
-            place = Action("pack-heavy", (obj, slot_name(graph.free_slots()[0])))
+        place = Action("pack-heavy", (obj, slot_name(graph.free_slots()[0]))) \
+            if p_heavy[obj] >= 0.5 and graph.free_slots() else None
+        if obj in certain and place is not None:
             return Decision({obj: hypothesis[obj]}, [pick, place], None, by_weight=True)
+        if self.options["go_on"] and place is not None:
+            return Decision({}, [pick, place], None, by_weight=True,
+                            provisional={obj: hypothesis[obj]})
         return Decision({}, [pick], 1, by_weight=True)
 
     def update(self, belief: Belief, action: Action, observation: Observation) -> None:
