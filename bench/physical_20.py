@@ -4,8 +4,9 @@ the trained detector, at H 0.3, 0.4 and 0.5. Targets: at least 95 % of the episo
 every item; median wall time per episode at most 60 s.
 
 The task planner is Fast Downward's lazy greedy search with FF (the authors' "ff-lazy",
-shared/reference/AUTHORS.md), in process, 60 s per call: the default optimal A* with LM-cut
-can search for minutes on a 20-item hypothesis. The results file is resumable, as bench's.
+shared/reference/AUTHORS.md), on the direct SAS+ task, 60 s per call: the loop's default
+search, written out so that this benchmark keeps it if the default changes. The results file
+is resumable, as bench's.
 
 Run:  nice -n 10 python bench/physical_20.py --runs 2 --workers 2 -o results/physical_20items.jsonl
 """

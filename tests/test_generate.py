@@ -122,8 +122,7 @@ def test_out_of_range_is_one_line_and_no_file(tmp_path, args, fragment):
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
-def test_the_readmes_scale_example_runs(tmp_path):
-    """The README's block with 'lesample scene generate' runs as written."""
+def _readme_block(tmp_path, physical: bool):
     import re
     import subprocess
     import sys
@@ -132,11 +131,25 @@ def test_the_readmes_scale_example_runs(tmp_path):
     from tests.conftest import ROOT
 
     blocks = re.findall(r"```sh\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
-    block = [b for b in blocks if "lesample scene generate" in b][0]
+    block = [b for b in blocks if "lesample scene generate" in b
+             and ("--physical" in b) == physical][0]
     script = block.replace("lesample ", f"{sys.executable} -m lesample ")
-    done = subprocess.run(["bash", "-c", f"set -e\n{script}"], cwd=tmp_path,
+    return subprocess.run(["bash", "-c", f"set -e\n{script}"], cwd=tmp_path,
                           capture_output=True, text=True,
                           env={"PATH": f"{Path(sys.executable).parent}:/usr/bin:/bin"})
+
+
+@pytest.mark.slow
+def test_the_readmes_physical_scene_example_packs_it(tmp_path):
+    """The README's --physical block runs as written: the Digit packs the generated scene."""
+    done = _readme_block(tmp_path, physical=True)
+    assert done.returncode == 0, done.stderr
+    assert "success" in done.stdout and "yes" in done.stdout
+
+
+def test_the_readmes_scale_example_runs(tmp_path):
+    """The README's block with 'lesample scene generate' runs as written."""
+    done = _readme_block(tmp_path, physical=False)
     assert done.returncode == 0, done.stderr
     assert "success" in done.stdout and "yes" in done.stdout
 
