@@ -140,3 +140,17 @@ def test_the_blind_rollout_reads_no_hidden_class(catalogue):
         assert acts[0] == acts[1]
     assert {informed.rollout_action(informed.state(graph, heavy_first),
                                     np.random.default_rng(s)).obj for s in range(20)} == {"b"}
+
+
+def test_bpstream_finds_a_reachable_hypothesis_when_its_particles_have_none():
+    """Swap noise at H 0.1: the detector is confidently wrong, BPSTREAM*'s 8 particles per
+    object hold only the top class, and they claim more heavy items than there are slots.
+    The belief's most probable reachable hypothesis is tried before the ranked enumeration
+    (which spent its 1000 tries on classes of the same weights: 32 of 1800 such episodes
+    failed with 'no solvable hypothesis')."""
+    from lesample.loop.runner import EpisodeConfig, run_episode
+
+    config = EpisodeConfig(scene="s1", entropy=0.1, noise="swap", seed=1776485086,
+                           recovery="hold", method="bpstream")
+    result = run_episode(config).result
+    assert result["success"], result["stop_reason"]

@@ -16,7 +16,7 @@ import itertools
 import numpy as np
 
 from lesample.core.belief import Belief
-from lesample.domains.grocery import Action, sample_feasible
+from lesample.domains.grocery import Action, most_probable_feasible, sample_feasible
 from lesample.domains.grocery.feasibility import MAX_RANKED
 from lesample.methods.base import Decision, MethodContext, plan_first_solvable
 from lesample.core.sampling import Hypothesis, ranked
@@ -84,8 +84,18 @@ class BPStream:
         draws = int(self.options["draws"])
         drawn = (self._draw(belief) for _ in range(draws))
         hypotheses = itertools.chain(itertools.takewhile(lambda d: d is not None, drawn),
+                                     self._best_reachable(belief),
                                      itertools.islice(ranked(belief), MAX_RANKED))
         return plan_first_solvable(self.ctx, belief, hypotheses, commit=1)
+
+    def _best_reachable(self, belief: Belief):
+        """The belief's most probable hypothesis with a reachable goal (exact), for when the
+        particles have none: with few particles per object a confidently wrong detector leaves
+        only its top class, and more heavy items than slots; the ranked enumeration after it
+        can spend its 1000 tries on classes of the same weights."""
+        probs = {o.id: dict(zip(belief.classes, o.probs)) for o in belief.objects}
+        best = most_probable_feasible(belief.graph, probs, self.ctx.catalogue.heavy_classes)
+        return [] if best is None else [best]
 
     def update(self, belief: Belief, action: Action, observation: Observation) -> None:
         """The particle filter's update on the class seen in the hand."""
