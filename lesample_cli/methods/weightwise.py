@@ -44,7 +44,7 @@ import numpy as np
 from lesample.core.belief import Belief
 from lesample.core.calibration import Calibration, load_calibration, save_calibration
 from lesample.core.scenegraph import HAND, TABLE
-from lesample.domains.grocery import Action, most_probable_feasible, slot_name
+from lesample.domains.grocery import Action, apply, most_probable_feasible, slot_name
 from lesample.errors import NoPlanError, UnsolvableError
 from lesample.loop.world import Observation
 from lesample.methods.base import Decision, MethodContext
@@ -100,11 +100,30 @@ class WeightWise:
         place = Action("pack-heavy", (obj, slot_name(graph.free_slots()[0]))) \
             if p_heavy[obj] >= 0.5 and graph.free_slots() else None
         if obj in certain and place is not None:
-            return Decision({obj: hypothesis[obj]}, [pick, place], None, by_weight=True)
+            return self._then_plan(graph, [pick, place], hypothesis, certain,
+                                   {obj: hypothesis[obj]}, {})
         if self.options["go_on"] and place is not None:
-            return Decision({}, [pick, place], None, by_weight=True,
-                            provisional={obj: hypothesis[obj]})
+            return self._then_plan(graph, [pick, place], hypothesis, certain - {obj}, {},
+                                   {obj: hypothesis[obj]})
         return Decision({}, [pick], 1, by_weight=True)
+
+    def _then_plan(self, graph, first: list[Action], hypothesis: dict[str, str],
+                   certain: set[str], claimed: dict[str, str], provisional: dict[str, str]):
+        """``first``, then (with go_on) the plan from where it leaves the scene, in one
+        decision: one decision fewer than deciding again after the first item is packed."""
+        if not self.options["go_on"]:
+            return Decision(claimed, first, None, by_weight=True)
+        after = graph
+        for action in first:
+            after = apply(after, action)
+        try:
+            rest = self.ctx.planner.solve(after, hypothesis)
+        except UnsolvableError:
+            return Decision(claimed, first, None, by_weight=True, provisional=provisional)
+        claimed = {**claimed, **{o: c for o, c in hypothesis.items() if o in certain}}
+        guessed = {**provisional, **{o: c for o, c in hypothesis.items()
+                                     if o not in certain and o not in claimed}}
+        return Decision(claimed, first + rest, None, by_weight=True, provisional=guessed)
 
     def update(self, belief: Belief, action: Action, observation: Observation) -> None:
         """A pick's observed class is a label for the calibration."""
