@@ -166,7 +166,13 @@ def challenger_claims(data: list[Row], noise: str, challenger: str = "weightwise
         worse = None if diff.n < MIN_PAIRS else diff.low <= 0
         text = f"{label(challenger)} is no worse than the best of the five ({label(best)}) " \
                f"in {metric.replace('_', ' ')}"
-        claims.append(Claim(text, worse, _less(diff, f"{label(challenger)} - {label(best)}")))
+        evidence = _less(diff, f"{label(challenger)} - {label(best)}")
+        if worse is False and metric == "total_time":  # say where the time went
+            parts = {part: paired(data, challenger, best, noise, part, low_entropy=low_entropy)
+                     for part in ("planning_time", "execution_time", "actions")}
+            evidence += "; of which " + ", ".join(
+                f"{part.replace('_', ' ')} {d}" for part, d in parts.items())
+        claims.append(Claim(text, worse, evidence))
         claims.append(Claim(f"{label(challenger)} is strictly better than {label(best)} in "
                             f"{metric.replace('_', ' ')}", verdict_less(diff),
                             _less(diff, f"{label(challenger)} - {label(best)}")))

@@ -40,7 +40,11 @@ class Interval:
     n: int
 
     def __str__(self) -> str:
-        return f"{self.mean:+.2f} [{self.low:+.2f}, {self.high:+.2f}], n = {self.n}"
+        # two decimals, or four when everything would round to +0.00 but is not zero (a
+        # millisecond difference in seconds)
+        tiny = 0 < max(abs(self.mean), abs(self.low), abs(self.high)) < 0.005
+        d = 4 if tiny else 2
+        return f"{self.mean:+.{d}f} [{self.low:+.{d}f}, {self.high:+.{d}f}], n = {self.n}"
 
 
 def mean_ci(values: Sequence[float]) -> Interval:
