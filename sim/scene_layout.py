@@ -208,10 +208,11 @@ def stable_stacks(scene: Scene, catalogue: Catalogue) -> Scene:
 
 def settles_as_written(scene: Scene) -> bool:
     """Whether the physical world, once it has settled ``scene``, reads back its own scene
-    graph with nothing fallen."""
-    from lesample.sim.pybullet_world import PybulletWorld
+    graph with nothing fallen (the physical simulator, from the registry: it imports this
+    module to check a scene's layout)."""
+    from lesample.loop.world import simulator
 
-    world = PybulletWorld(scene)
+    world = simulator("pybullet")(scene)
     try:
         return world.graph == scene.graph and not [e for e in world.judge() if "fell" in e]
     finally:
