@@ -3,7 +3,8 @@ and against FF-Replan and LESAMPLE, on the same tasks.
 
 Variants: ``full``; ``no-look`` (certainty 0: every weight is claimed, nothing is looked at
 before it is placed); ``no-first`` (the first item packed is whatever the plan says); ``no-learn``
-(the detector's confidences as they are); ``by-class`` is not a variant of its own: FF-Replan
+(the detector's confidences as they are); ``no-go-on`` (decide again after every look, even one
+that confirms the plan's guess); ``by-class`` is not a variant of its own: FF-Replan
 plans for the most probable classes and validates classes. Each variant is its own resumable
 results file; the table gives mean wasted actions, mistakes and plan calls, with the paired
 difference to ``full`` and its 95 % interval. Run:
@@ -24,7 +25,8 @@ from lesample.report.stats import mean_ci
 
 VARIANTS = {"full": [], "no-look": ["--option", "weightwise.certainty=0"],
             "no-first": ["--option", "weightwise.first=false"],
-            "no-learn": ["--option", "weightwise.learn=false"]}
+            "no-learn": ["--option", "weightwise.learn=false"],
+            "no-go-on": ["--option", "weightwise.go_on=false"]}
 
 
 def run(name: str, extra: list[str], args) -> Path:
@@ -55,7 +57,8 @@ def main() -> None:
     rows = [(name, by_task(path, "weightwise")) for name, path in paths.items()]
     rows += [(m, by_task(paths["full"], m)) for m in ("ffreplan", "lesample")]
     lines = ["| variant | episodes | success | wasted actions | mistakes | plan calls | "
-             "wasted - full (paired 95 %) |", "|---|---|---|---|---|---|---|"]
+             "planning / episode (s) | wasted - full (paired 95 %) |",
+             "|---|---|---|---|---|---|---|---|"]
     for name, results in rows:
         tasks = sorted(results)
         diff = mean_ci([results[t]["wasted_actions"] - full[t]["wasted_actions"]
@@ -63,7 +66,7 @@ def main() -> None:
         mean = lambda key: statistics.fmean(float(results[t][key]) for t in tasks)  # noqa: E731
         lines.append(f"| {name} | {len(tasks)} | {100 * mean('success'):.0f}% | "
                      f"{mean('wasted_actions'):.2f} | {mean('mistakes'):.2f} | "
-                     f"{mean('plan_calls'):.1f} | {diff} |")
+                     f"{mean('plan_calls'):.1f} | {mean('planning_time'):.3f} | {diff} |")
     table = "\n".join(lines)
     (Path(args.output) / "ablation.md").write_text(table + "\n")
     print(table)
