@@ -7,13 +7,10 @@ from lesample.loop.runner import EpisodeConfig, run_episode
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("perception", [
-    "detector",
-    pytest.param("detector-learned", marks=pytest.mark.xfail(
-        reason="the shipped segmenter misses s1's potted meat can and merges two stacks "
-               "(docs/perception.md, weaknesses)")),
-])
+@pytest.mark.parametrize("perception", ["detector", "detector-learned"])
 def test_lesample_packs_a_scene_from_images_in_pybullet(perception):
+    """detector-learned: the segmenter misses s1's potted meat can and merges two stacks at
+    the first look; the items join the belief as they are uncovered, and the scene packs."""
     events = []
     record = run_episode(EpisodeConfig(scene="s1", entropy=0.3, sim="pybullet",
                                        perception=perception, seed=0),

@@ -158,3 +158,16 @@ def test_a_belief_goal_that_fails_the_physical_check_says_so(catalogue):
     assert result.stop_reason == ("goal reached in the belief; physical check failed: "
                                   "o5 fell off the table")
     assert not result.success and result.arrangement_errors == ["o5 fell off the table"]
+
+
+def test_a_support_no_detection_names_goes_to_the_table():
+    """A detector may drop a find it could not name and still report what rests on it: the
+    belief puts that object on the table (it is no support anyone can plan with), instead of
+    a scene graph with a dangling support (it crashed the learned-perception loop on s5)."""
+    from lesample.loop.perception import Detection, anchored
+
+    seen = [Detection("o1", (1.0,), "x2"), Detection("o2", (1.0,), "o1"),
+            Detection("o3", (1.0,), "o9"), Detection("o4", (1.0,), "box", 1)]
+    fixed = anchored(seen, known={"o9"})
+    assert [d.support for d in fixed] == ["table", "o1", "o9", "box"]
+    assert fixed[3].slot == 1

@@ -30,7 +30,7 @@ from lesample.errors import NoPlanError, PlannerTimeout, UnsolvableError
 from lesample.loop.execution import validate
 from lesample.domains.grocery import Action, goal_reached
 from lesample.methods import Method
-from lesample.loop.perception import Detector, belief_from_detections
+from lesample.loop.perception import Detector, anchored, belief_from_detections
 from lesample.core.scenegraph import TABLE, SceneGraph
 from lesample.loop.world import Executor, Observation
 
@@ -136,8 +136,8 @@ class Episode:
 
     def perceive(self, belief: Belief | None) -> Belief:
         """Look at the world; objects not in ``belief`` join it at the task's entropy."""
-        detections = self.detector.detect(self.world)
         known = set(belief.ids()) if belief is not None else set()
+        detections = anchored(self.detector.detect(self.world), known)
         fresh = [d for d in detections if d.id not in known]
         if belief is not None and not fresh:
             return belief

@@ -9,7 +9,7 @@ lives in ``sim/`` because it reads the simulator's ground truth, as a sensor mod
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Protocol, Sequence
 
 import numpy as np
@@ -17,7 +17,7 @@ import numpy as np
 from lesample.core.belief import Belief, ObjectBelief
 from lesample.core.catalogue import Catalogue
 from lesample.core.entropy import inject
-from lesample.core.scenegraph import BOX, SceneGraph
+from lesample.core.scenegraph import BOX, TABLE, SceneGraph
 from lesample.registry import load
 
 
@@ -56,6 +56,16 @@ DETECTORS: dict[str, DetectorEntry] = {
 
 def detector(name: str) -> Callable[..., Detector]:
     return load(DETECTORS, name, "perception")
+
+
+def anchored(detections: Sequence[Detection], known: set[str] = frozenset()) -> list[Detection]:
+    """``detections`` with every support that names neither the table, the box, another of
+    them nor an object of ``known`` put on the table: what was not reported cannot be a
+    support (a detector that drops a find it could not name may still report what rests on
+    it)."""
+    ids = set(known) | {d.id for d in detections}
+    return [d if d.support in (TABLE, BOX) or d.support in ids else replace(d, support=TABLE)
+            for d in detections]
 
 
 def belief_from_detections(detections: Sequence[Detection], catalogue: Catalogue,
