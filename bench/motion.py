@@ -49,11 +49,12 @@ def motion_times(scene: str, seed: int) -> tuple[list[float], int, int]:
             targets = goals(world, arm)
             legs = [(arm.home(), t) for t in targets] + [
                 (a, b) for a, b in zip(targets, targets[1:])] + [(t, arm.home()) for t in targets]
+            checker = world.hands.checker(arm)
             for start, goal in legs:
-                straight += world.hands.checker(arm).edge_valid(start, goal)
-                world.hands.checker(arm).valid(start)
+                straight += checker.edge_valid(start, goal)
+                checker.valid(start)
                 tick = time.perf_counter()
-                path = birrt(world.hands.checker(arm), start, goal)
+                path = birrt(checker, start, goal)
                 times.append(time.perf_counter() - tick)
                 failed += path is None
             world.hands.restore(arm)

@@ -14,19 +14,9 @@ import argparse
 from pathlib import Path
 
 from lesample.core.scene import dump_scene
-from lesample.sim.pybullet_world import PybulletWorld
-from lesample.sim.scene_layout import generate
+from lesample.sim.scene_layout import generate, settles_as_written
 
 STACKS = (1, 2, 3, 4, 2)  # two-item stacks in s6 ... s10
-
-
-def stands(scene) -> bool:
-    world = PybulletWorld(scene)
-    try:
-        return world.graph == scene.graph and not [e for e in world.judge()
-                                                   if "fell" in e]
-    finally:
-        world.close()
 
 
 def make(name: str, stacks: int, seed: int):
@@ -37,7 +27,7 @@ def make(name: str, stacks: int, seed: int):
         except Exception as err:  # noqa: BLE001  no room: the next seed
             print(f"{name} seed {attempt}: {err}")
             continue
-        if stands(scene):
+        if settles_as_written(scene):
             return scene, attempt
         print(f"{name} seed {attempt}: a stack did not stand")
     raise SystemExit(f"{name}: no standing layout in 50 seeds")

@@ -4,7 +4,6 @@ software renderer into an .mp4 (imageio-ffmpeg) or a .gif, and a PNG of the pack
 from __future__ import annotations
 
 import math
-
 import os
 
 import imageio.v2 as imageio

@@ -59,7 +59,7 @@ def layout_error(scene: Scene, item: SceneItem, catalogue: Catalogue) -> str | N
     where = f"item {item.id} at xy [{item.xy[0]:.2f}, {item.xy[1]:.2f}]" if item.xy else \
         f"item {item.id} (no xy)"
     if not table.contains(x, y, hx, hy):
-        (tx, ty), (sx, sy) = table.center, table.size
+        (tx, _), (sx, sy) = table.center, table.size
         return (f"{where} is off the table (its top spans table-frame x "
                 f"{tx - sx / 2 - layout.TABLE_CENTER[0]:.2f} .. "
                 f"{tx + sx / 2 - layout.TABLE_CENTER[0]:.2f}, y {-sy / 2:.2f} .. {sy / 2:.2f})")
@@ -171,12 +171,22 @@ def generate(name: str, n_items: int = 20, n_heavy: int = 9, slots: int = 9, sta
         for _ in range(200):
             top, base = rng.choice(free, 2, replace=False)
             t, b = catalogue[classes[ids.index(top)]], catalogue[classes[ids.index(base)]]
-            if all(ts <= bs + 0.04 for ts, bs in zip(sorted(t.size[:2]), sorted(b.size[:2]))):
+            if fits_on(t, b):
                 support[str(top)] = str(base)
                 free = [o for o in free if o not in (top, base)]
                 break
     items = tuple(SceneItem(o, str(classes[k]), support[o]) for k, o in enumerate(ids))
     return physical_layout(Scene(name, items, slots), seed, catalogue)
+
+
+def tote_mismatch(slots: int, grid: tuple[int, int] | None = None) -> str | None:
+    """Why the physical world has no tote of ``slots`` slots in a ``grid``, or None."""
+    if slots > PHYSICAL_SLOTS:
+        return f"the physical world's tote has at most {PHYSICAL_SLOTS} slots"
+    rows, cols = layout.slot_grid(slots)
+    if grid is not None and tuple(grid) != (rows, cols):
+        return f"the physical tote for {slots} slots is {rows}x{cols}"
+    return None
 
 
 def fits_on(top: ItemClass, base: ItemClass) -> bool:
@@ -226,14 +236,9 @@ def physical_scene(scene: Scene, seed: int, catalogue: Catalogue | None = None,
     seeds are ``seed``, ``seed + 1``, ... Returns the scene and the layout seed used;
     FormatError when no attempt stands or fits."""
     catalogue = catalogue or default_catalogue()
-    if scene.box_slots > PHYSICAL_SLOTS:
-        raise FormatError(f"the physical world's tote holds at most {PHYSICAL_SLOTS} slots, "
-                          f"not {scene.box_slots}", source=f"scene {scene.name}")
-    rows, cols = layout.slot_grid(scene.box_slots)
-    if scene.box_grid is not None and tuple(scene.box_grid) != (rows, cols):
-        raise FormatError(f"the physical tote for {scene.box_slots} slots is {rows}x{cols}, "
-                          f"not {scene.box_grid[0]}x{scene.box_grid[1]}",
-                          source=f"scene {scene.name}")
+    why = tote_mismatch(scene.box_slots, scene.box_grid)
+    if why:
+        raise FormatError(why, source=f"scene {scene.name}")
     stacked = stable_stacks(scene, catalogue)
     why = "no layout was tried"
     for layout_seed in range(seed, seed + attempts):

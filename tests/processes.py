@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import time
 from pathlib import Path
 
 
@@ -28,3 +30,21 @@ def downward_processes(marker: str) -> list[tuple[int, str]]:
     running on the machine."""
     return [(pid, cmd) for pid, cmd in processes_mentioning(marker)
             if "downward" in cmd and " -m lesample" not in cmd]
+
+
+def wait_for_planner(marker: str, proc: subprocess.Popen, seconds: float = 30) -> list:
+    """The (pid, command) of the search binaries carrying ``marker``, once there is one."""
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline and proc.poll() is None:
+        found = [p for p in downward_processes(marker) if "bin/downward" in p[1]]
+        if found:
+            return found
+        time.sleep(0.05)
+    raise AssertionError(f"no planner with {marker} started")
+
+
+def problem_file(scene: str, path: Path, run_cli) -> Path:
+    """``scene`` perceived at H 0.1 and sampled into a PDDL problem at ``path``."""
+    belief = run_cli("perceive", "--scene", scene, "--entropy", "0.1").stdout
+    path.write_text(run_cli("sample", "-", "-o", "-", stdin=belief).stdout)
+    return path

@@ -5,7 +5,6 @@ import json
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -166,19 +165,14 @@ def test_ctrl_c_is_exit_130_and_one_line(tmp_path):
     """Ctrl-C while the search runs (a blind search on 20 items: minutes, unless ended; the
     signal is sent once the search binary is seen, so that a fast machine cannot finish
     first, as it did proving an 8-item problem unsolvable within a fixed 1.5 s)."""
-    from tests.processes import downward_processes
+    from tests.processes import problem_file, wait_for_planner
 
-    problem = tmp_path / "p20.pddl"
-    belief = run_cli("perceive", "--scene", "s6", "--entropy", "0.1").stdout
-    problem.write_text(run_cli("sample", "-", "-o", "-", stdin=belief).stdout)
+    problem = problem_file("s6", tmp_path / "p20.pddl", run_cli)
     search = "astar(blind(),bound=987690,verbosity=silent)"
     proc = subprocess.Popen([sys.executable, "-m", "lesample", "plan", str(problem),
                              "--search", search],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 30
-    while time.monotonic() < deadline and proc.poll() is None and not [
-            p for p in downward_processes("987690") if "bin/downward" in p[1]]:
-        time.sleep(0.05)
+    wait_for_planner(search, proc)
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=20)
     assert proc.returncode == errors.INTERRUPTED

@@ -16,7 +16,8 @@ import pytest
 
 from lesample import errors
 from tests.conftest import run_cli
-from tests.processes import downward_processes, processes_mentioning
+from tests.processes import (downward_processes, problem_file, processes_mentioning,
+                             wait_for_planner)
 
 LESAMPLE = [sys.executable, "-m", "lesample"]
 
@@ -34,17 +35,6 @@ def scene20(tmp_path_factory) -> str:
                    "--stacks", "3", "--seed", "4", "-o", path)
     assert done.returncode == 0, done.stderr
     return str(path)
-
-
-def wait_for_planner(marker: str, proc: subprocess.Popen, seconds: float = 30) -> list:
-    """The (pid, command) of the search binaries carrying ``marker``, once there is one."""
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline and proc.poll() is None:
-        found = [p for p in downward_processes(marker) if "bin/downward" in p[1]]
-        if found:
-            return found
-        time.sleep(0.05)
-    raise AssertionError(f"no planner with {marker} started")
 
 
 def survivors(marker: str) -> list:
@@ -82,13 +72,19 @@ def test_timeout_sigterm_to_bench_leaves_no_planner_and_no_worker(scene20, tmp_p
     assert downward_processes(str(tmp_path / "r.jsonl")) == []
 
 
-def test_a_killed_bench_worker_takes_its_planner_with_it(scene20, tmp_path):
-    search = slow(987620)
-    proc = start(["bench", "--methods", "lesample,ffreplan", "--scenes", scene20,
+def bench_and_a_planning_worker(scene: str, search: str, tmp_path) -> tuple[subprocess.Popen, int]:
+    """A two-worker bench on ``scene`` with ``search``, and the pid of a worker whose planner
+    runs."""
+    proc = start(["bench", "--methods", "lesample,ffreplan", "--scenes", scene,
                   "--entropies", "0.3", "--runs", "1", "--workers", "2", "--search", search,
                   "-o", str(tmp_path / "r.jsonl")])
     planner = wait_for_planner(search, proc)[0][0]
-    worker = int(Path(f"/proc/{planner}/stat").read_text().rsplit(")", 1)[1].split()[1])
+    return proc, int(Path(f"/proc/{planner}/stat").read_text().rsplit(")", 1)[1].split()[1])
+
+
+def test_a_killed_bench_worker_takes_its_planner_with_it(scene20, tmp_path):
+    search = slow(987620)
+    proc, worker = bench_and_a_planning_worker(scene20, search, tmp_path)
     assert worker != proc.pid
     os.kill(worker, signal.SIGKILL)
     _, stderr = proc.communicate(timeout=120)
@@ -100,9 +96,7 @@ def test_a_killed_bench_worker_takes_its_planner_with_it(scene20, tmp_path):
 def test_sigkill_to_plan_ends_the_drivers_children(scene20, tmp_path):
     """``lesample plan`` runs FD's driver, which runs the translator and the search: they die
     with lesample even when it cannot clean up (SIGKILL)."""
-    problem = tmp_path / "p20.pddl"
-    belief = run_cli("perceive", "--scene", scene20, "--entropy", "0.1").stdout
-    problem.write_text(run_cli("sample", "-", "-o", "-", stdin=belief).stdout)
+    problem = problem_file(scene20, tmp_path / "p20.pddl", run_cli)
     search = slow(987630)
     proc = start(["plan", str(problem), "--search", search, "-o", str(tmp_path / "plan.txt")])
     wait_for_planner(search, proc)  # the search binary, the driver's grandchild
@@ -112,9 +106,7 @@ def test_sigkill_to_plan_ends_the_drivers_children(scene20, tmp_path):
 
 
 def test_sighup_to_plan_is_exit_130_and_no_planner(scene20, tmp_path):
-    problem = tmp_path / "p20.pddl"
-    belief = run_cli("perceive", "--scene", scene20, "--entropy", "0.1").stdout
-    problem.write_text(run_cli("sample", "-", "-o", "-", stdin=belief).stdout)
+    problem = problem_file(scene20, tmp_path / "p20.pddl", run_cli)
     search = slow(987640)
     proc = start(["plan", str(problem), "--search", search])
     wait_for_planner(search, proc)
@@ -129,11 +121,7 @@ def test_a_killed_bench_takes_its_workers_and_their_planners_with_it(scene20, tm
     """kill -9 of the bench itself: its workers die with it (their death signal), and each
     kills its planner first."""
     search = slow(987650)
-    proc = start(["bench", "--methods", "lesample,ffreplan", "--scenes", scene20,
-                  "--entropies", "0.3", "--runs", "1", "--workers", "2", "--search", search,
-                  "-o", str(tmp_path / "r.jsonl")])
-    planner = wait_for_planner(search, proc)[0][0]
-    worker = int(Path(f"/proc/{planner}/stat").read_text().rsplit(")", 1)[1].split()[1])
+    proc, worker = bench_and_a_planning_worker(scene20, search, tmp_path)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=60)
     deadline = time.monotonic() + 10

@@ -74,7 +74,6 @@ class _Writer:
     domains: list[list[str]] = field(default_factory=list)
     init: list[int] = field(default_factory=list)
     ops: list[str] = field(default_factory=list)
-    layers: int = 0  # counted loads of a slot's stack (see LAYERS)
 
     def var(self, name: str, values: list[str], start: int) -> int:
         self.names.append(name)
@@ -108,9 +107,8 @@ def sas_task(graph: SceneGraph, heavy: Mapping[str, bool]) -> str:
                     2 + len(chains[s]) - 1 if s in chains else FREE)
            for s in range(1, graph.box_slots + 1)}
     occupied = {s: w.var(f"occupied-slot{s}", ["no", "yes"], int(s in chains)) for s in top}
-    w.layers = LAYERS
-    layer = {s: w.var(f"layer-slot{s}", [f"{k}" for k in range(w.layers)],
-                      min(len(chains.get(s, [None])) - 1, w.layers - 1)) for s in top}
+    layer = {s: w.var(f"layer-slot{s}", [f"{k}" for k in range(LAYERS)],
+                      min(len(chains.get(s, [None])) - 1, LAYERS - 1)) for s in top}
     hand = w.var("hand", ["empty", "full"], FULL if graph.held is not None else EMPTY)
     for obj in objects:
         _item_operators(w, obj, place, packed, clear, top, occupied, layer, hand, where, chains)
@@ -148,9 +146,9 @@ def _item_operators(w: _Writer, x: str, place, packed, clear, top, occupied, lay
             w.op(f"pack-heavy {x} {slot_name(s)}", [],
                  pack + [(top[s], FREE, EXT), (occupied[s], 0, 1)])
         return
-    for k in range(w.layers):  # lowest layer first: see LAYERS
+    for k in range(LAYERS):  # lowest layer first: see LAYERS
         for s in top:
-            count = [(layer[s], k, k + 1)] if k + 1 < w.layers else []
+            count = [(layer[s], k, k + 1)] if k + 1 < LAYERS else []
             full = [] if count else [(layer[s], k)]
             w.op(f"pack-light {x} @{s}", [(occupied[s], 1)] + full,
                  pack + [(top[s], -1, EXT)] + count)

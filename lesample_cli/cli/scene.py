@@ -53,7 +53,7 @@ def generate(items: int, heavy: int | None, slots: str, stacks: int, seed: int,
 
     grid = parse_slots(slots)
     if physical:
-        _check_physical_grid(slots, grid, layout)
+        _check_physical_grid(slots, grid)
     if heavy is None:
         heavy = max(1, min(round(items * 9 / 20), grid[0] * grid[1], items))
     spec = SceneSpec(items, heavy, grid, stacks, seed)
@@ -72,18 +72,13 @@ def generate(items: int, heavy: int | None, slots: str, stacks: int, seed: int,
     write_text(output, header + dump_scene(made))
 
 
-def _check_physical_grid(text: str, grid: tuple[int, int], layout) -> None:
+def _check_physical_grid(text: str, grid: tuple[int, int]) -> None:
     from lesample.errors import BadArgument
-    from lesample.sim.scene_layout import PHYSICAL_SLOTS
+    from lesample.sim.scene_layout import tote_mismatch
 
-    count = grid[0] * grid[1]
-    if count > PHYSICAL_SLOTS:
-        raise BadArgument(f"--slots {text} with --physical: the physical world's tote has at "
-                          f"most {PHYSICAL_SLOTS} slots")
-    rows, cols = layout.slot_grid(count)
-    if (rows, cols) != tuple(grid):
-        raise BadArgument(f"--slots {text} with --physical: the physical tote for {count} "
-                          f"slots is {rows}x{cols}")
+    why = tote_mismatch(grid[0] * grid[1], grid)
+    if why:
+        raise BadArgument(f"--slots {text} with --physical: {why}")
 
 
 def _table_area(layout):

@@ -80,9 +80,8 @@ class WeightWise:
             actions = self.ctx.planner.solve(belief.graph, hypothesis)
         except UnsolvableError:
             raise NoPlanError("the most probable reachable weight assignment is unsolvable")
-        claimed = {o: c for o, c in hypothesis.items() if o in certain}
+        claimed, guessed = _split(hypothesis, certain)
         if self.options["go_on"]:  # past a look whose weight is the planned one
-            guessed = {o: c for o, c in hypothesis.items() if o not in certain}
             return Decision(claimed, actions, None, by_weight=True, provisional=guessed)
         commit = next((k + 1 for k, a in enumerate(actions)
                        if a.is_pick and a.obj not in certain), None)
@@ -120,10 +119,9 @@ class WeightWise:
             rest = self.ctx.planner.solve(after, hypothesis)
         except UnsolvableError:
             return Decision(claimed, first, None, by_weight=True, provisional=provisional)
-        claimed = {**claimed, **{o: c for o, c in hypothesis.items() if o in certain}}
-        guessed = {**provisional, **{o: c for o, c in hypothesis.items()
-                                     if o not in certain and o not in claimed}}
-        return Decision(claimed, first + rest, None, by_weight=True, provisional=guessed)
+        sure, guessed = _split({o: c for o, c in hypothesis.items() if o not in claimed}, certain)
+        return Decision({**claimed, **sure}, first + rest, None, by_weight=True,
+                        provisional={**provisional, **guessed})
 
     def update(self, belief: Belief, action: Action, observation: Observation) -> None:
         """A pick's observed class is a label for the calibration."""
@@ -164,3 +162,9 @@ class WeightWise:
             probs = np.where(mask, np.asarray(obj.probs) + 1e-12, -1.0)
             out[obj.id] = belief.classes[int(np.argmax(probs))]
         return out
+
+
+def _split(hypothesis: dict[str, str], certain: set[str]) -> tuple[dict[str, str], dict[str, str]]:
+    """The hypothesis's claims on the ``certain`` objects, and its guesses on the others."""
+    return ({o: c for o, c in hypothesis.items() if o in certain},
+            {o: c for o, c in hypothesis.items() if o not in certain})
