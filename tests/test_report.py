@@ -86,3 +86,18 @@ def test_a_record_round_trips_and_a_damaged_one_names_its_line_and_field(tmp_pat
     assert "line 2" in str(err.value) and "result.episode_time" in str(err.value)
     path.write_text(json.dumps(good.to_dict()) + "\n")
     assert ResultsFile(path).runs() == [good]
+
+
+def test_an_older_records_trace_is_read_only_when_it_must_be_and_checked(tmp_path):
+    """put_downs counted in the result: the trace is not read (a null step in it is the
+    trace's business); an older record without the count must have a list of steps."""
+    path = tmp_path / "r.jsonl"
+    record = _record("lesample", 0, 100.0, 0).to_dict()
+    record["result"].update(put_downs=0, trace=[{"action": "(pick o1)"}, None])
+    path.write_text(json.dumps(record) + "\n")
+    assert [r.values["put_downs"] for r in rows(ResultsFile(path).runs())] == [0]
+    del record["result"]["put_downs"]
+    path.write_text(json.dumps(record) + "\n")
+    with pytest.raises(FormatError) as err:
+        ResultsFile(path).runs()
+    assert "line 1" in str(err.value) and "result.trace" in str(err.value)

@@ -76,6 +76,10 @@ def check_record(record: Any, number: int, source: str) -> None:
         why = _type_error(result[name], kind)
         if why:
             raise fail(f"result.{name}: {why}")
+    if "put_downs" not in result:  # an older record: the report counts them in its trace
+        trace = result.get("trace", [])
+        if not isinstance(trace, list) or not all(isinstance(s, dict) for s in trace):
+            raise fail("result.trace: expected a list of steps (mappings)")
 
 
 def _check_task(record: dict, fail) -> None:
