@@ -76,7 +76,18 @@ def _end_workers(pool: ProcessPoolExecutor, grace: float = 5.0) -> None:
         if proc.is_alive():
             proc.kill()
             proc.join(grace)
+    manager = getattr(pool, "_executor_manager_thread", None)
+    wakeup = getattr(pool, "_executor_manager_thread_wakeup", None)
     pool.shutdown(wait=False, cancel_futures=True)
+    if manager is not None:
+        manager.join(grace)
+        if wakeup is not None and not manager.is_alive():
+            # Nothing reads the pool's wake-up pipe any more. concurrent.futures' exit hook
+            # still writes to it unless it is marked closed, and after an interrupted bench
+            # (about 1 run in 20 here) its descriptor was already gone: "Exception ignored
+            # ... OSError: [Errno 9] Bad file descriptor" and a traceback after our one line.
+            # Marking it closed touches no descriptor.
+            wakeup._closed = True
 
 
 def run_ray(protocol: ExperimentProtocol, specs: list[EpisodeSpec], address: str,
