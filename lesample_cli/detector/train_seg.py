@@ -20,7 +20,7 @@ from lesample.detector.scenes import SegSet
 from lesample.detector.segment import SegNet, Segmenter
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
-THREADS = 1  # small batches: a second thread mostly waits for a shared core
+THREADS = 2  # fixed, so a seed gives the same weights; the renders are done by then
 
 
 def _batch(data: SegSet, cfg, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
@@ -60,7 +60,7 @@ def train_segmenter(data: SegSet, cfg, log: Callable[[str], None] = print) -> Se
 
 def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
     gen = torch.Generator().manual_seed(cfg.seed + 1)
-    net = SegNet()
+    net = SegNet(cfg.seg_width)
     opt = torch.optim.AdamW(net.parameters(), lr=cfg.seg_lr, weight_decay=1e-4)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, cfg.seg_lr, total_steps=max(cfg.seg_steps, 1))
     loss_fn = nn.functional.binary_cross_entropy_with_logits
@@ -78,7 +78,7 @@ def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
             log(f"segmenter step {step + 1}/{cfg.seg_steps}: loss "
                 f"{running / max(1, cfg.seg_steps // 10):.4f} ({time.perf_counter() - tick:.0f} s)")
             running = 0.0
-    meta = {"seg_scenes": int(len(data.height)), "seg_steps": cfg.seg_steps,
+    meta = {"seg_scenes": int(len(data.height)), "seg_steps": cfg.seg_steps, "seg_width": cfg.seg_width,
             "seg_batch": cfg.seg_batch, "seg_crop": cfg.seg_crop,
             "seg_seconds": round(time.perf_counter() - tick, 1)}
     return Segmenter(net.eval(), meta)
