@@ -11,7 +11,7 @@ import torch
 
 from lesample.detector import camera, geometry
 from lesample.detector.crops import crop_instance
-from lesample.detector.model import ImageDetector
+from lesample.detector.model import MaskedImageDetector
 from lesample.detector.net import SHIPPED_WEIGHTS, load_classifier
 from lesample.detector.train import TrainConfig, train
 from lesample.core.scene import load_scene
@@ -92,7 +92,7 @@ def detect_in(tmp_path, text: str, name: str, catalogue):
     scene = load_scene(str(write_scene(tmp_path, text, name)), catalogue)
     world = StaticWorld(scene, catalogue)
     try:
-        return scene, {d.id: d for d in ImageDetector(catalogue).detect(world)}
+        return scene, {d.id: d for d in MaskedImageDetector(catalogue).detect(world)}
     finally:
         world.close()
 

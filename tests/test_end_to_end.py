@@ -7,10 +7,10 @@ from lesample.loop.runner import EpisodeConfig, run_episode
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("perception", ["detector", "detector-learned"])
+@pytest.mark.parametrize("perception", ["detector", "detector-masks"])
 def test_lesample_packs_a_scene_from_images_in_pybullet(perception):
-    """detector-learned: the segmenter misses s1's potted meat can and merges two stacks at
-    the first look; the items join the belief as they are uncovered, and the scene packs."""
+    """detector (the default): the segmenter finds the instances; an item it misses at the
+    first look joins the belief when it is uncovered, and the scene packs."""
     events = []
     record = run_episode(EpisodeConfig(scene="s1", entropy=0.3, sim="pybullet",
                                        perception=perception, seed=0),

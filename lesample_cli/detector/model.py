@@ -5,7 +5,8 @@ It sees only pixels, depth (when there is depth) and the camera's parameters. In
 found by the project's segmenter, never taken from the simulator. Their *names* are another
 matter: the ids a belief uses must be the handles the executor acts on. In a simulated world,
 and for our own captures with a sidecar, each found instance takes the id of the item that
-covers most of its pixels (as a robot addresses the object it sees by where it is); a second
+covers most of its pixels (as a robot addresses the object it sees by where it is); in a
+simulated world one that covers a stack takes its top item's, which a pick there lifts; a second
 found instance that resolves to the same item is not reported, and one that resolves to none
 is named ``x<k>`` in a capture and not reported in a simulated world (the executor would have
 nothing to act on). These names are not used in scoring the detector (``evaluate`` matches
@@ -31,6 +32,7 @@ from lesample.loop.perception import Detection
 from lesample.sim import layout
 
 NAME_SHARE = 0.5  # a found instance takes an item's id when the item covers this share of it
+STACK_SHARE = 0.15  # ... or a stack's top item's, each item of the stack covering this share
 UNRESOLVED = "x"  # the id prefix of a found instance that is no item of the reference
 
 
@@ -54,17 +56,26 @@ class ImageDetector:
                               source=str(weights or "shipped weights"))
 
     def detect(self, world: Any) -> list[Detection]:
-        """The loop's look, cut by the simulator's instance masks (the segmenter is not yet
-        good enough for the loop: docs/perception.md; ``LearnedImageDetector`` uses it)."""
-        return self.detect_frame(capture(world), world.scene().box_slots)
+        """The loop's look: the instances the segmenter finds in the head camera's RGB-D,
+        named by the items under them (``_names``); an instance that is no item is not
+        reported."""
+        shot = capture(world)
+        scene = world.scene()
+        seen = Capture(shot.rgb, shot.depth, shot.K, shot.T_world_cam, scene.box_slots,
+                       reference=shot)
+        frame = self.find(seen, resting_on=dict(scene.graph.support))
+        return [d for d in self.detect_frame(frame, seen.box_slots)
+                if not d.id.startswith(UNRESOLVED)]
 
     def detect_capture(self, shot: Capture, use_depth: bool = True) -> list[Detection]:
         """One Detection per instance found in ``shot`` (RGB only when ``use_depth`` is off)."""
         return self.detect_frame(self.find(shot, use_depth), shot.box_slots)
 
-    def find(self, shot: Capture, use_depth: bool = True) -> Frame:
+    def find(self, shot: Capture, use_depth: bool = True,
+             resting_on: dict[str, str] | None = None) -> Frame:
         """The frame of ``shot`` with the instances the segmenter finds, and depth: measured
-        (holes filled from the table plane), or from the table plane alone without depth."""
+        (holes filled from the table plane), or from the table plane alone without depth.
+        ``resting_on`` (a simulated world's supports) names a found stack by its top item."""
         depth = shot.depth if use_depth else None
         height = segment.height_map(np.nan_to_num(depth, nan=0.0), shot.K) \
             if depth is not None else None
@@ -72,7 +83,7 @@ class ImageDetector:
         if height is not None:
             found = segment.split_levels(found, height)
         found = _drop_small(found)
-        names, found = _names(found, shot.reference)
+        names, found = _names(found, shot.reference, resting_on)
         if depth is None:
             depth = contact_depth(found, plane_depth(shot.K, shot.T_world_cam, found.shape))
         elif not np.all(np.isfinite(depth)):
@@ -97,16 +108,14 @@ class ImageDetector:
                 for s, row in zip(seen, probs)]
 
 
-class LearnedImageDetector(ImageDetector):
-    """The loop's look with the instances found by the segmenter in the head camera's RGB-D."""
+class MaskedImageDetector(ImageDetector):
+    """The loop's look cut by the simulator's instance masks instead of the segmenter's: the
+    classifier and the geometry alone, for comparison with perfect segmentation."""
 
-    name = "detector-learned"
+    name = "detector-masks"
 
     def detect(self, world: Any) -> list[Detection]:
-        shot = capture(world)
-        seen = Capture(shot.rgb, shot.depth, shot.K, shot.T_world_cam,
-                       world.scene().box_slots, reference=shot)
-        return [d for d in self.detect_capture(seen) if not d.id.startswith(UNRESOLVED)]
+        return self.detect_frame(capture(world), world.scene().box_slots)
 
 
 def _drop_small(found: np.ndarray) -> np.ndarray:
@@ -119,7 +128,8 @@ def _drop_small(found: np.ndarray) -> np.ndarray:
     return remap[found]
 
 
-def _names(found: np.ndarray, reference: Frame | None) -> tuple[tuple[str, ...], np.ndarray]:
+def _names(found: np.ndarray, reference: Frame | None,
+           resting_on: dict[str, str] | None = None) -> tuple[tuple[str, ...], np.ndarray]:
     n = int(found.max())
     if reference is None:
         return tuple(f"d{k}" for k in range(1, n + 1)), found
@@ -128,8 +138,8 @@ def _names(found: np.ndarray, reference: Frame | None) -> tuple[tuple[str, ...],
     table = pairs.reshape(n + 1, len(reference.names) + 1)[1:]  # found x reference
     names, claimed, remap = [], {}, np.zeros(n + 1, np.int32)
     for k in np.argsort(-table.sum(axis=1), kind="stable"):  # the largest found first
-        best = int(np.argmax(table[k, 1:])) + 1
-        if table[k, best] >= NAME_SHARE * table[k].sum():
+        best = _handle(table[k], reference.names, resting_on or {})
+        if best is not None:
             if best in claimed:
                 continue  # a second piece of an item already reported
             claimed[best] = k
@@ -139,6 +149,30 @@ def _names(found: np.ndarray, reference: Frame | None) -> tuple[tuple[str, ...],
         names.append(name)
         remap[k + 1] = len(names)
     return tuple(names), remap[found]
+
+
+def _handle(cover: np.ndarray, names: tuple[str, ...], resting_on: dict[str, str]) -> int | None:
+    """The reference item a found instance stands for (index into ``cover``, which counts
+    the instance's pixels over each reference item, 0 the background), or None: the item
+    covering ``NAME_SHARE`` of it; or, when it covers a stack (items each showing
+    ``STACK_SHARE`` of it, together ``NAME_SHARE``, one resting on another), the stack's top
+    item, which is what a pick there would lift."""
+    total = cover.sum()
+    parts = [j for j in range(1, len(cover)) if cover[j] >= STACK_SHARE * total]
+    index = {names[j - 1]: j for j in parts}
+
+    def depth(j: int) -> int:  # how many of the parts this one rests on, transitively
+        below, seen = resting_on.get(names[j - 1]), 0
+        while below in index and seen < len(parts):
+            seen += 1
+            below = resting_on.get(below)
+        return seen
+
+    if parts and sum(cover[j] for j in parts) >= NAME_SHARE * total:
+        top = max(parts, key=lambda j: (depth(j), cover[j]))
+        if depth(top) > 0 or cover[top] >= NAME_SHARE * total:
+            return top
+    return None
 
 
 def plane_depth(K: np.ndarray, T_world_cam: np.ndarray, shape: tuple[int, int]) -> np.ndarray:

@@ -5,8 +5,9 @@ gives, at quarter resolution, two maps per pixel: *object* (any grocery item, as
 table, tote, robot, distractors and sky) and *core* (how deep inside its own instance the
 pixel lies: the distance to the instance's border divided by the instance's largest such
 distance, so 1 at the centre of every instance, small or large). Instances are the connected
-cores (``CORE`` and above); every object pixel then joins the core nearest to it (a learned
-split of touching objects, as in the deep watershed transform of Bai and Urtasun, 2017).
+cores (``CORE`` and above); every object pixel then joins the nearest core of its own
+connected object region (a learned split of touching objects, as in the deep watershed
+transform of Bai and Urtasun, 2017), and a region with no core is an instance of its own.
 The quarter-resolution labels are carried to full resolution and cut by the full-resolution
 object map.
 
@@ -29,6 +30,7 @@ SCALE_IN, SCALE_OUT = 2, 4  # the network's input and output, in image pixels pe
 CORE = 0.45  # a core pixel lies this deep inside its instance (0 border .. 1 centre)
 OBJECT = 0.5
 MIN_CORE = 4  # output pixels of a core (chosen on the validation renders)
+MIN_REGION = 8  # output pixels of an object region with no core that is an instance
 HEIGHT_SCALE = 10.0  # metres -> decimetres
 PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the height map
 MIN_PLANE_SHARE = 0.05  # the table holds at least this share of the seen area
@@ -190,29 +192,39 @@ class Segmentation:
 
 def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int],
                         obj_full: np.ndarray) -> Segmentation:
-    """Connected cores, each object pixel joined to its nearest core, at the maps' resolution;
-    then carried to ``shape`` and cut by ``obj_full``, the full-resolution object map."""
+    """Connected cores, each object pixel joined to the nearest core of its own connected
+    object region (a region with no core is one instance of its own), at the maps'
+    resolution; then carried to ``shape`` and cut by ``obj_full``, the full-resolution
+    object map."""
     from scipy import ndimage
 
     fg = obj > OBJECT
+    regions, n_regions = ndimage.label(fg)
     seeds, n = ndimage.label(fg & (core > CORE))
-    if n == 0:
-        return Segmentation(np.zeros(shape, np.int32), 0)
     sizes = np.bincount(seeds.ravel(), minlength=n + 1)
-    keep = sizes >= MIN_CORE
-    keep[0] = False
-    remap = np.zeros(n + 1, np.int32)
-    remap[keep] = np.arange(1, int(keep.sum()) + 1)
-    seeds = remap[seeds]
-    if seeds.max() == 0:
-        return Segmentation(np.zeros(shape, np.int32), 0)
-    _, (iy, ix) = ndimage.distance_transform_edt(seeds == 0, return_indices=True)
-    low = np.where(fg, seeds[iy, ix], 0)
+    seeds[(sizes < MIN_CORE)[seeds]] = 0
+    low = np.zeros(obj.shape, np.int32)
+    count = 0
+    for r, box in enumerate(ndimage.find_objects(regions), 1):
+        mine = regions[box] == r
+        inside = np.where(mine, seeds[box], 0)
+        cores = np.unique(inside[inside > 0])
+        if len(cores) == 0 and mine.sum() < MIN_REGION:
+            continue  # a speck of object with no core: noise
+        if len(cores) <= 1:  # one instance: the region (with its core, or none)
+            count += 1
+            low[box][mine] = count
+            continue
+        remap = np.zeros(int(cores.max()) + 1, np.int32)
+        remap[cores] = np.arange(count + 1, count + 1 + len(cores))
+        _, (iy, ix) = ndimage.distance_transform_edt(inside == 0, return_indices=True)
+        low[box][mine] = remap[inside[iy, ix]][mine]
+        count += len(cores)
     h, w = shape
     rows = np.minimum(np.arange(h) // SCALE_OUT, low.shape[0] - 1)
     cols = np.minimum(np.arange(w) // SCALE_OUT, low.shape[1] - 1)
     full = low[rows][:, cols] * obj_full
-    return Segmentation(full.astype(np.int32), int(seeds.max()))
+    return Segmentation(full.astype(np.int32), count)
 
 
 class Segmenter:

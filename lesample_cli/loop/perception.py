@@ -46,11 +46,11 @@ DETECTORS: dict[str, DetectorEntry] = {
     "synthetic": DetectorEntry("lesample.sim.synthetic:SyntheticDetector",
                                "the simulated detector (reads the scene, as a sensor model must)"),
     "detector": DetectorEntry("lesample.detector.model:ImageDetector",
-                              "the trained CNN on the head camera's images, cut by the "
-                              "simulator's instance masks"),
-    "detector-learned": DetectorEntry("lesample.detector.model:LearnedImageDetector",
-                                      "the trained segmenter finds the instances in the head "
-                                      "camera's RGB-D, the CNN names them"),
+                              "the trained segmenter finds the instances in the head camera's "
+                              "RGB-D, the trained CNN names them"),
+    "detector-masks": DetectorEntry("lesample.detector.model:MaskedImageDetector",
+                                    "the trained CNN on the head camera's images, cut by the "
+                                    "simulator's instance masks (perfect segmentation)"),
 }
 
 

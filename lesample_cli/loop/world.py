@@ -75,7 +75,7 @@ SIMULATORS: dict[str, SimulatorEntry] = {
     "pybullet": SimulatorEntry("lesample.sim.pybullet_world:PybulletWorld",
                                "a simulated Digit packs physically, arms moved by BiRRT",
                                perception="detector",
-                               perceptions=("detector", "detector-learned", "synthetic"),
+                               perceptions=("detector", "detector-masks", "synthetic"),
                                options=SIMULATOR_OPTIONS),
 }
 
