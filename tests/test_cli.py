@@ -169,12 +169,18 @@ def test_ctrl_c_is_exit_130_and_one_line(tmp_path):
 
     problem = problem_file("s6", tmp_path / "p20.pddl", run_cli)
     search = "astar(blind(),bound=987690,verbosity=silent)"
+    # SIGINT at its default in the child: a shell starts a background job (a CI script run
+    # with `&`, say) with SIGINT ignored, and Python then never raises KeyboardInterrupt
     proc = subprocess.Popen([sys.executable, "-m", "lesample", "plan", str(problem),
                              "--search", search],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    wait_for_planner(search, proc)
-    proc.send_signal(signal.SIGINT)
-    _, stderr = proc.communicate(timeout=20)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        wait_for_planner(search, proc)
+        proc.send_signal(signal.SIGINT)
+        _, stderr = proc.communicate(timeout=20)
+    finally:
+        proc.kill()  # on a failure: lesample's reaper then ends the search it started
     assert proc.returncode == errors.INTERRUPTED
     assert stderr.strip() == "lesample: error: interrupted"
 
