@@ -199,7 +199,7 @@ def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int
     from scipy import ndimage
 
     fg = obj > OBJECT
-    regions, n_regions = ndimage.label(fg)
+    regions, _ = ndimage.label(fg)
     seeds, n = ndimage.label(fg & (core > CORE))
     sizes = np.bincount(seeds.ravel(), minlength=n + 1)
     seeds[(sizes < MIN_CORE)[seeds]] = 0

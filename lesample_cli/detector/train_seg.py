@@ -78,7 +78,7 @@ def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
             log(f"segmenter step {step + 1}/{cfg.seg_steps}: loss "
                 f"{running / max(1, cfg.seg_steps // 10):.4f} ({time.perf_counter() - tick:.0f} s)")
             running = 0.0
-    meta = {"seg_scenes": int(len(data.height)), "seg_steps": cfg.seg_steps, "seg_width": cfg.seg_width,
-            "seg_batch": cfg.seg_batch, "seg_crop": cfg.seg_crop,
+    meta = {"seg_scenes": int(len(data.height)), "seg_steps": cfg.seg_steps,
+            "seg_width": cfg.seg_width, "seg_batch": cfg.seg_batch, "seg_crop": cfg.seg_crop,
             "seg_seconds": round(time.perf_counter() - tick, 1)}
     return Segmenter(net.eval(), meta)
