@@ -42,9 +42,31 @@ def survivors(marker: str) -> list:
     return downward_processes(marker)
 
 
+STARTED: list[subprocess.Popen] = []
+
+
 def start(args: list[str], prefix: list[str] = ()) -> subprocess.Popen:
-    return subprocess.Popen([*prefix, *LESAMPLE, *args], stdout=subprocess.DEVNULL,
+    proc = subprocess.Popen([*prefix, *LESAMPLE, *args], stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True)
+    STARTED.append(proc)
+    return proc
+
+
+@pytest.fixture(autouse=True)
+def _no_leftovers():
+    """A test that fails must not leave its command or planners running: they would load the
+    machine, and a later run of the same test would find them and fail too."""
+    yield
+    for proc in STARTED:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(timeout=30)
+    STARTED.clear()
+    for pid, _ in downward_processes("bound=9876"):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
 
 
 def test_timeout_sigterm_to_loop_leaves_no_planner(scene20):

@@ -19,6 +19,7 @@ from lesample.fd_wrapper.process import die_with_parent, exit_on_termination
 from lesample.experiment.protocol import EpisodeSpec, ExperimentProtocol, run_spec
 
 Record = dict[str, Any]
+POLL = 0.5  # seconds between checks that every worker lives
 
 
 def run_serial(protocol: ExperimentProtocol, specs: list[EpisodeSpec]) -> Iterator[Record]:
@@ -42,9 +43,11 @@ def run_processes(protocol: ExperimentProtocol, specs: list[EpisodeSpec], worker
         while todo or running:
             while todo and len(running) < 2 * workers:
                 running.add(pool.submit(run_spec, protocol, todo.pop()))
-            finished, running = wait(running, return_when=FIRST_COMPLETED)
+            finished, running = wait(running, timeout=POLL, return_when=FIRST_COMPLETED)
             for future in finished:
                 yield future.result()
+            if not finished and _a_worker_died(pool):
+                raise BrokenProcessPool("a worker died")
     except BrokenProcessPool:
         _end_workers(pool)
         raise WorkerDied("a bench worker died (killed?); rerun the same command to resume: "
@@ -53,6 +56,16 @@ def run_processes(protocol: ExperimentProtocol, specs: list[EpisodeSpec], worker
         _end_workers(pool)
         raise
     pool.shutdown()
+
+
+def _a_worker_died(pool: ProcessPoolExecutor) -> bool:
+    """Whether a worker has ended. The pool's own thread notices only the workers that
+    existed when it last began to wait: with the spawn context, workers start on demand,
+    after submit has woken that thread, so a late worker that is killed could go unnoticed
+    and the bench would wait for ever (1 run in 3 of the killed-worker test, CPython 3.11).
+    Workers run until the pool ends, so any exit code here is a death."""
+    return any(proc.exitcode is not None
+               for proc in list((getattr(pool, "_processes", None) or {}).values()))
 
 
 def _worker_start(parent: int) -> None:
