@@ -264,8 +264,8 @@ class Segmenter:
 # Chosen on the 120 validation renders (F1 with depth 0.865 at 0.002, 60, 0.08; 0.878 here)
 FLAT = 0.003  # metres of height per pixel: below this a pixel is on a horizontal face
 LEVEL_GAP = 0.02  # faces this far apart in height are tops of different objects
-MIN_FACE = 100  # pixels of a face that counts ...
-MIN_FACE_SHARE = 0.04  # ... and this share of its instance
+MIN_FACE = 60  # pixels of a face that counts ...
+MIN_FACE_SHARE = 0.08  # ... and this share of its instance
 
 
 def split_levels(instances: np.ndarray, height: np.ndarray) -> np.ndarray:
