@@ -148,8 +148,8 @@ def slot_at(x: float, y: float, n_slots: int, box_xy=None) -> int | None:
 
 
 # The head camera: near the top of Digit's torso (about 1.52 m, FACTS.md) at the home stance,
-# looking down at the table in front. It stays there when the robot walks (a simplification:
-# perception is from the home stance's view).
+# looking down at the table in front. It is on the torso, so it moves and turns with the robot
+# when the robot walks to another stance (detector/camera.py, head_camera).
 HEAD_CAMERA_EYE = (0.05, 0.0, 1.60)
 HEAD_CAMERA_TARGET = (0.37, 0.0, TABLE_TOP_Z)
 HEAD_CAMERA_FOV = 75.0  # vertical field of view, degrees

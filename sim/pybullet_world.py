@@ -30,6 +30,7 @@ from lesample.core.scenegraph import BOX, HAND, TABLE
 from lesample.errors import NoDisplay
 from lesample.loop.world import Observation
 from lesample.sim import digit, layout, placement
+from lesample.sim import stance as stances
 from lesample.sim.actions import Hands
 from lesample.sim.motion import seed_ompl
 from lesample.sim.recording import Recorder, write_snapshot
@@ -199,6 +200,24 @@ class PybulletWorld:
             return placement.top_spots(self.stage, action.args[1], item, yaw, self.rng)
         shoulder = self.hands.grip.arm.shoulder
         return placement.table_spots(self.stage, item, yaw, obj, shoulder[:2], self.rng)
+
+    @property
+    def stance(self):
+        """Where the robot stands now (sim/stance.py): its head camera looks from here."""
+        return self.hands.stance
+
+    def return_home(self) -> float | None:
+        """Walk back to the home stance, whose view the episode began with: the robot time
+        it took, or None when the robot stands there already. Every arm is brought home
+        first (after a place it is there already)."""
+        if self.hands.stance == stances.HOME:
+            return None
+        before = self.hands.robot_time
+        for arm in self.robot.arms.values():
+            if not np.allclose(self.hands.q[arm.side], arm.home()):
+                self.hands.go_home(arm)
+        self.hands.walk(stances.HOME)
+        return self.hands.robot_time - before
 
     def scene(self) -> Scene:
         items = []

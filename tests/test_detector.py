@@ -218,3 +218,39 @@ def test_the_table_plane_is_fitted_from_depth_alone():
         frame.depth.shape)
     on_table = np.abs(table - layout.TABLE_TOP_Z) < 0.002
     assert np.median(np.abs(height[on_table])) < 0.003
+
+
+# --- the head camera moves with the robot ---------------------------------------------------
+
+def test_the_head_camera_moves_and_turns_with_the_robot():
+    from lesample.sim.stance import HOME, Stance
+
+    home = camera.head_camera()
+    assert camera.head_camera(stance=HOME) == home
+    aside = camera.head_camera(stance=Stance(0.0, -0.2, 0.0))
+    assert aside.eye == pytest.approx((home.eye[0], home.eye[1] - 0.2, home.eye[2]))
+    assert aside.target == pytest.approx((home.target[0], home.target[1] - 0.2, home.target[2]))
+    far = camera.head_camera(stance=Stance(0.943, 0.0, math.pi))
+    assert far.eye == pytest.approx((0.943 - home.eye[0], 0.0, home.eye[2]))
+    assert far.target[0] == pytest.approx(0.943 - home.target[0])  # it looks back, to -x
+
+
+def test_a_step_aside_shows_what_the_tote_hides_from_home():
+    """s7's tuna can stands behind the tote's wall: a sliver from the home stance, in plain
+    view one stance to the side, where the world's capture now looks from."""
+    from lesample.detector.model import capture
+    from lesample.sim.pybullet_world import PybulletWorld
+    from lesample.sim.stance import Stance
+
+    world = PybulletWorld(load_scene("s7"))
+    try:
+        def seen(frame):
+            return int((frame.instances == frame.names.index("o2") + 1).sum())
+
+        home = capture(world)
+        world.hands.walk(Stance(0.0, -0.2, 0.0))
+        aside = capture(world)
+    finally:
+        world.close()
+    assert aside.T_world_cam[1, 3] == pytest.approx(home.T_world_cam[1, 3] - 0.2)
+    assert seen(home) < 200 and seen(aside) > 2 * seen(home)

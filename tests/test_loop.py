@@ -171,3 +171,62 @@ def test_a_support_no_detection_names_goes_to_the_table():
     fixed = anchored(seen, known={"o9"})
     assert [d.support for d in fixed] == ["table", "o1", "o9", "box"]
     assert fixed[3].slot == 1
+
+
+def test_a_last_look_from_home_finds_what_the_robot_walked_away_from(catalogue):
+    """A camera that moves with the robot may never see an object again once the robot has
+    walked away. When the goal holds in the belief, the robot walks home and looks once
+    more: the object seen only from there joins the belief and is packed; a world that
+    cannot walk home ends with it on the table."""
+    import numpy as np
+
+    from lesample.loop.episode import Episode, PerceptionSettings
+    from lesample.loop.planning import TaskPlanner
+    from lesample.methods import MethodContext, method
+    from lesample.sim.symbolic import SymbolicWorld
+    from lesample.sim.synthetic import SyntheticDetector
+
+    scene = load_scene("s1")
+    carrying = set(scene.graph.support.values())
+    free = [o.id for o in scene.items if o.on == "table" and o.id not in carrying]
+    hidden, first = free[:2]
+
+    class WalkingWorld(SymbolicWorld):
+        """Away from home after every action (it walked to reach something)."""
+        home = True
+
+        def execute(self, action):
+            self.home = False
+            return super().execute(action)
+
+    class HomeWorld(WalkingWorld):
+        walks = 0
+
+        def return_home(self):
+            if self.home:
+                return None
+            self.home, self.walks = True, self.walks + 1
+            return 3.0
+
+    class Occluded(SyntheticDetector):
+        """``hidden`` shows only from home, once ``first`` (in front of it) has been moved."""
+
+        def detect(self, world):
+            seen = world.home and world.scene().graph.support[first] != "table"
+            return [d for d in super().detect(world) if seen or d.id != hidden]
+
+    def run(world):
+        planner = TaskPlanner(catalogue=catalogue)
+        decide = method("lesample")(MethodContext(planner, catalogue, np.random.default_rng(0)))
+        episode = Episode(world, Occluded(catalogue), decide, catalogue,
+                          PerceptionSettings(0.1, "smooth", 0, 4))
+        return episode.run(lambda: planner.calls)
+
+    walking = run(WalkingWorld(scene))
+    assert not walking.success and walking.stop_reason.endswith(f"{hidden} is not packed")
+    world = HomeWorld(scene)
+    result = run(world)
+    assert result.success and result.stop_reason == "goal reached in the belief"
+    looks = [s for s in result.trace if s.get("look") == "home"]
+    assert [s["found"] for s in looks] == [[hidden], []]  # then nothing new: the episode ends
+    assert world.walks == 2 and result.robot_time >= 6.0

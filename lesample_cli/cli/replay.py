@@ -7,14 +7,18 @@ import click
 from lesample.cli.common import OUTPUT, exit_codes
 
 
-def _steps(record: dict, source: str) -> list[str]:
+def _steps(record: dict, source: str) -> list[dict]:
+    """The trace's steps that move the robot: its actions, and its walks home for a last
+    look ({"look": "home"}); a failed decision ({"decision": ...}) is no step."""
     from lesample.errors import FormatError
 
     trace = (record.get("result") or {}).get("trace")
-    if not isinstance(trace, list) or not all(isinstance(s, dict) and isinstance(
-            s.get("action"), str) for s in trace):
-        raise FormatError("result.trace: expected a list of steps with an 'action'", source=source)
-    return [s["action"] for s in trace]
+    if not isinstance(trace, list) or not all(isinstance(s, dict) for s in trace):
+        raise FormatError("result.trace: expected a list of steps (mappings)", source=source)
+    steps = [s for s in trace if "decision" not in s]
+    if not all(isinstance(s.get("action"), str) or s.get("look") == "home" for s in steps):
+        raise FormatError("result.trace: expected each step to have an 'action'", source=source)
+    return steps
 
 
 @click.command(epilog=exit_codes(31, 42))
@@ -42,11 +46,11 @@ def replay(record_path: str, video: str) -> None:
     source = display_name(record_path)
     record = load_json(record_path)
     check_header(record, "lesample-run", 1, source, "run record")
+    steps = _steps(record, source)
     try:
-        actions = [Action.parse(a) for a in _steps(record, source)]
+        actions = [Action.parse(s["action"]) if "action" in s else None for s in steps]
     except ValueError as err:
         raise FormatError(f"result.trace: {err}", source=source) from None
-    trace = record["result"]["trace"]
     seed = record.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise FormatError("seed: expected an integer >= 0", source=source)
@@ -54,8 +58,12 @@ def replay(record_path: str, video: str) -> None:
     world = PybulletWorld(scene, record=video, seed=seed)
     mistakes, diverged = 0, []
     try:
-        for k, (action, step) in enumerate(zip(actions, trace), 1):
-            world.recorder.overlay = f"step {k}/{len(actions)}  {action}  mistakes {mistakes}"
+        for k, (action, step) in enumerate(zip(actions, steps), 1):
+            world.recorder.overlay = f"step {k}/{len(actions)}  {action or 'walk home, look'}  " \
+                                     f"mistakes {mistakes}"
+            if action is None:
+                world.return_home()
+                continue
             obs = world.execute(action)
             mistakes += step.get("valid") is False
             if obs.success != step.get("success"):

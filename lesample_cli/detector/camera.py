@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -28,9 +29,23 @@ class CameraPose:
     up: tuple[float, float, float] = (0.0, 0.0, 1.0)
 
 
-def head_camera(size: tuple[int, int] | None = None) -> CameraPose:
-    return CameraPose(tuple(layout.HEAD_CAMERA_EYE), tuple(layout.HEAD_CAMERA_TARGET),
-                      float(layout.HEAD_CAMERA_FOV), tuple(size or layout.IMAGE_SIZE))
+def head_camera(size: tuple[int, int] | None = None, stance: Any = None) -> CameraPose:
+    """The head camera as the robot stands at the home stance, or at ``stance`` (anything
+    with ``x``, ``y`` and ``yaw``: the pelvis on the floor, sim/stance.py): the camera is on
+    the torso, so it turns and moves with the robot."""
+    eye, target = layout.HEAD_CAMERA_EYE, layout.HEAD_CAMERA_TARGET
+    if stance is not None:
+        eye, target = _carried(eye, stance), _carried(target, stance)
+    return CameraPose(tuple(eye), tuple(target), float(layout.HEAD_CAMERA_FOV),
+                      tuple(size or layout.IMAGE_SIZE))
+
+
+def _carried(point, stance) -> tuple[float, float, float]:
+    """``point``, given as seen from the home stance (the world origin, facing +x), as seen
+    from ``stance``."""
+    c, s = math.cos(stance.yaw), math.sin(stance.yaw)
+    x, y, z = point
+    return (float(stance.x + c * x - s * y), float(stance.y + s * x + c * y), float(z))
 
 
 def intrinsics(cam: CameraPose) -> np.ndarray:

@@ -37,10 +37,12 @@ UNRESOLVED = "x"  # the id prefix of a found instance that is no item of the ref
 
 
 def capture(world: Any, size: tuple[int, int] | None = None) -> Frame:
-    """The head camera's frame of a pybullet world (anything with ``client`` and ``bodies``)."""
+    """The head camera's frame of a pybullet world (anything with ``client`` and ``bodies``),
+    from where the robot stands (the world's ``stance``; the home stance if it has none)."""
     if not hasattr(world, "client") or not hasattr(world, "bodies"):
         raise FormatError("the camera detector needs a rendered world (use --sim pybullet)")
-    return camera.render(world.client, dict(world.bodies), camera.head_camera(size))
+    cam = camera.head_camera(size, getattr(world, "stance", None))
+    return camera.render(world.client, dict(world.bodies), cam)
 
 
 class ImageDetector:

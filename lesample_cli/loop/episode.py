@@ -190,7 +190,15 @@ class Episode:
         belief = self.perceive(None)
         r.items_total = len(belief.objects)
         self.emit("belief", {"belief": belief})
-        while not goal_reached(belief.graph):
+        while True:
+            if goal_reached(belief.graph):
+                again = self._look_from_home(belief)
+                if again is None:
+                    r.stop_reason = "goal reached in the belief"
+                    break
+                belief = again
+                r.items_total = max(r.items_total, len(belief.objects))
+                continue
             stop = self._stop_reason()
             if stop:
                 r.timed_out, r.stop_reason = stop == "timeout", stop
@@ -207,8 +215,6 @@ class Episode:
             belief = self._act(belief, decision)
             belief = self.perceive(belief)
             r.items_total = max(r.items_total, len(belief.objects))
-        else:
-            r.stop_reason = "goal reached in the belief"
         self.deadline.set(None)
         r.plan_calls = planner_calls()
         r.episode_time = self._elapsed()
@@ -222,6 +228,23 @@ class Episode:
         r.items_total = max(r.items_total, len(true_scene.items))
         self.emit("done", {"result": r, "belief": belief})
         return r
+
+    def _look_from_home(self, belief: Belief) -> Belief | None:
+        """The goal holds in the belief. A robot whose camera moves with it may have walked
+        away from an object it saw only from where it began, or never saw: where the world
+        can (``return_home``), it walks back to its home stance and looks once more. The
+        belief with the objects that look adds, or None when it adds none (or the robot was
+        home already: its last look was from there)."""
+        back = getattr(self.world, "return_home", None)
+        seconds = back() if back is not None else None
+        if seconds is None:
+            return None
+        self.result.robot_time += seconds
+        after = self.perceive(belief)
+        found = sorted(set(after.ids()) - set(belief.ids()))
+        self.result.trace.append({"look": "home", "robot_time": round(seconds, 4),
+                                  "found": found})
+        return after if found else None
 
     def _decide(self, belief: Belief):
         """The method's decision, within what is left of the timeout; None when it failed:
