@@ -261,7 +261,8 @@ class Segmenter:
 
 # --- with depth: split an instance whose top faces stand at different heights --------------
 
-# Chosen on the 120 validation renders (F1 with depth 0.865 at 0.002, 60, 0.08; 0.878 here)
+# FLAT chosen on the 120 validation renders (F1 with depth 0.865 at 0.002, 0.871 at 0.003);
+# MIN_FACE 100 with MIN_FACE_SHARE 0.04 scored 0.878 there but broke s5's towers in the loop.
 FLAT = 0.003  # metres of height per pixel: below this a pixel is on a horizontal face
 LEVEL_GAP = 0.02  # faces this far apart in height are tops of different objects
 MIN_FACE = 60  # pixels of a face that counts ...
