@@ -43,6 +43,7 @@ Identify = Callable[[str, str], str]
 
 
 ALTERNATIVES = 3  # other free slots, or other clear packed tops, tried when a place fails
+LOOKOUT_SPAN = 0.2  # m: the stances this far to either side of home are lookouts too
 
 
 def true_class(obj: str, cls: str) -> str:
@@ -206,17 +207,22 @@ class PybulletWorld:
         """Where the robot stands now (sim/stance.py): its head camera looks from here."""
         return self.hands.stance
 
-    def return_home(self) -> float | None:
-        """Walk back to the home stance, whose view the episode began with: the robot time
-        it took, or None when the robot stands there already. Every arm is brought home
-        first (after a place it is there already)."""
-        if self.hands.stance == stances.HOME:
-            return None
+    def lookouts(self) -> list[stances.Stance]:
+        """Where the robot looks from before it calls the task done: the home stance, whose
+        view the episode began with, then the near-side stances beside it."""
+        beside = [s for s in self.hands.stances
+                  if not s.far and s != stances.HOME and abs(s.y - stances.HOME.y) <= LOOKOUT_SPAN]
+        return [stances.HOME] + sorted(beside, key=lambda s: (abs(s.y), s.y))
+
+    def walk_to(self, where: stances.Stance) -> float:
+        """Walk to ``where`` with empty hands (every arm brought home first; after a place
+        it is there already): the robot time it took."""
         before = self.hands.robot_time
         for arm in self.robot.arms.values():
             if not np.allclose(self.hands.q[arm.side], arm.home()):
                 self.hands.go_home(arm)
-        self.hands.walk(stances.HOME)
+        if where != self.hands.stance:
+            self.hands.walk(where)
         return self.hands.robot_time - before
 
     def scene(self) -> Scene:

@@ -248,7 +248,8 @@ def test_a_step_aside_shows_what_the_tote_hides_from_home():
             return int((frame.instances == frame.names.index("o2") + 1).sum())
 
         home = capture(world)
-        world.hands.walk(Stance(0.0, -0.2, 0.0))
+        assert Stance(0.0, -0.2, 0.0) in world.lookouts()  # the loop's last looks go there
+        assert world.walk_to(Stance(0.0, -0.2, 0.0)) > 0  # robot time
         aside = capture(world)
     finally:
         world.close()

@@ -173,16 +173,17 @@ def test_a_support_no_detection_names_goes_to_the_table():
     assert fixed[3].slot == 1
 
 
-def test_a_last_look_from_home_finds_what_the_robot_walked_away_from(catalogue):
+def test_last_looks_find_what_the_robot_walked_away_from(catalogue):
     """A camera that moves with the robot may never see an object again once the robot has
-    walked away. When the goal holds in the belief, the robot walks home and looks once
-    more: the object seen only from there joins the belief and is packed; a world that
-    cannot walk home ends with it on the table."""
+    walked away. When the goal holds in the belief, the robot looks from each of the world's
+    lookouts: the object seen only from home joins the belief and is packed; a world without
+    lookouts ends with it on the table."""
     import numpy as np
 
     from lesample.loop.episode import Episode, PerceptionSettings
     from lesample.loop.planning import TaskPlanner
     from lesample.methods import MethodContext, method
+    from lesample.sim.stance import HOME, Stance
     from lesample.sim.symbolic import SymbolicWorld
     from lesample.sim.synthetic import SyntheticDetector
 
@@ -190,29 +191,32 @@ def test_a_last_look_from_home_finds_what_the_robot_walked_away_from(catalogue):
     carrying = set(scene.graph.support.values())
     free = [o.id for o in scene.items if o.on == "table" and o.id not in carrying]
     hidden, first = free[:2]
+    away = Stance(0.0, 0.6, 0.0)
 
     class WalkingWorld(SymbolicWorld):
         """Away from home after every action (it walked to reach something)."""
-        home = True
+        stance = HOME
 
         def execute(self, action):
-            self.home = False
+            self.stance = away
             return super().execute(action)
 
-    class HomeWorld(WalkingWorld):
-        walks = 0
+    class LookingWorld(WalkingWorld):
+        walks: list = []
 
-        def return_home(self):
-            if self.home:
-                return None
-            self.home, self.walks = True, self.walks + 1
-            return 3.0
+        def lookouts(self):
+            return [HOME, Stance(0.0, -0.2, 0.0), Stance(0.0, 0.2, 0.0)]
+
+        def walk_to(self, where):
+            self.stance = where
+            self.walks.append(where)
+            return 2.0
 
     class Occluded(SyntheticDetector):
         """``hidden`` shows only from home, once ``first`` (in front of it) has been moved."""
 
         def detect(self, world):
-            seen = world.home and world.scene().graph.support[first] != "table"
+            seen = world.stance == HOME and world.scene().graph.support[first] != "table"
             return [d for d in super().detect(world) if seen or d.id != hidden]
 
     def run(world):
@@ -224,9 +228,11 @@ def test_a_last_look_from_home_finds_what_the_robot_walked_away_from(catalogue):
 
     walking = run(WalkingWorld(scene))
     assert not walking.success and walking.stop_reason.endswith(f"{hidden} is not packed")
-    world = HomeWorld(scene)
+    world = LookingWorld(scene)
     result = run(world)
     assert result.success and result.stop_reason == "goal reached in the belief"
-    looks = [s for s in result.trace if s.get("look") == "home"]
-    assert [s["found"] for s in looks] == [[hidden], []]  # then nothing new: the episode ends
-    assert world.walks == 2 and result.robot_time >= 6.0
+    looks = [s for s in result.trace if "look" in s]
+    # home shows it; after it is packed, no lookout shows anything new and the episode ends
+    assert [s["found"] for s in looks] == [[hidden], [], [], []]
+    assert looks[0]["look"] == [0.0, 0.0, 0.0] and world.walks[1:] == world.lookouts()
+    assert result.robot_time >= 8.0

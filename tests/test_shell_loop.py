@@ -234,6 +234,20 @@ def test_replay_renders_a_record_with_an_overlay(tmp_path):
     assert not (tmp_path / "again.gif").exists()
 
 
+def test_replay_walks_the_last_looks_and_skips_failed_decisions():
+    from lesample.cli.replay import _stance, _steps
+    from lesample.errors import FormatError
+    from lesample.sim.stance import Stance
+
+    trace = [{"action": "(pick o1)"}, {"decision": "failed", "error": "timeout"},
+             {"look": [0.0, -0.2, 0.0], "robot_time": 0.9, "found": []}]
+    steps = _steps({"result": {"trace": trace}}, "run.json")
+    assert [s.get("action") for s in steps] == ["(pick o1)", None]
+    assert _stance(steps[1]) == Stance(0.0, -0.2, 0.0)
+    with pytest.raises(FormatError, match="expected each step to have an 'action'"):
+        _steps({"result": {"trace": [{"look": "home"}]}}, "run.json")
+
+
 def test_show_previews_a_scene(tmp_path):
     from PIL import Image
 

@@ -8,17 +8,28 @@ from lesample.cli.common import OUTPUT, exit_codes
 
 
 def _steps(record: dict, source: str) -> list[dict]:
-    """The trace's steps that move the robot: its actions, and its walks home for a last
-    look ({"look": "home"}); a failed decision ({"decision": ...}) is no step."""
+    """The trace's steps that move the robot: its actions, and its walks to a stance for a
+    last look ({"look": [x, y, yaw]}); a failed decision ({"decision": ...}) is no step."""
     from lesample.errors import FormatError
 
     trace = (record.get("result") or {}).get("trace")
     if not isinstance(trace, list) or not all(isinstance(s, dict) for s in trace):
         raise FormatError("result.trace: expected a list of steps (mappings)", source=source)
     steps = [s for s in trace if "decision" not in s]
-    if not all(isinstance(s.get("action"), str) or s.get("look") == "home" for s in steps):
+    if not all(isinstance(s.get("action"), str) or _stance(s) for s in steps):
         raise FormatError("result.trace: expected each step to have an 'action'", source=source)
     return steps
+
+
+def _stance(step: dict):
+    """The stance a look step walked to, or None when it names none."""
+    from lesample.sim.stance import Stance
+
+    where = step.get("look")
+    if not (isinstance(where, list) and len(where) == 3 and
+            all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in where)):
+        return None
+    return Stance(*map(float, where))
 
 
 @click.command(epilog=exit_codes(31, 42))
@@ -59,10 +70,10 @@ def replay(record_path: str, video: str) -> None:
     mistakes, diverged = 0, []
     try:
         for k, (action, step) in enumerate(zip(actions, steps), 1):
-            world.recorder.overlay = f"step {k}/{len(actions)}  {action or 'walk home, look'}  " \
+            world.recorder.overlay = f"step {k}/{len(actions)}  {action or 'walk, look'}  " \
                                      f"mistakes {mistakes}"
             if action is None:
-                world.return_home()
+                world.walk_to(_stance(step))
                 continue
             obs = world.execute(action)
             mistakes += step.get("valid") is False

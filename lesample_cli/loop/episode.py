@@ -192,7 +192,7 @@ class Episode:
         self.emit("belief", {"belief": belief})
         while True:
             if goal_reached(belief.graph):
-                again = self._look_from_home(belief)
+                again = self._last_looks(belief)
                 if again is None:
                     r.stop_reason = "goal reached in the belief"
                     break
@@ -229,22 +229,28 @@ class Episode:
         self.emit("done", {"result": r, "belief": belief})
         return r
 
-    def _look_from_home(self, belief: Belief) -> Belief | None:
+    def _last_looks(self, belief: Belief) -> Belief | None:
         """The goal holds in the belief. A robot whose camera moves with it may have walked
-        away from an object it saw only from where it began, or never saw: where the world
-        can (``return_home``), it walks back to its home stance and looks once more. The
-        belief with the objects that look adds, or None when it adds none (or the robot was
-        home already: its last look was from there)."""
-        back = getattr(self.world, "return_home", None)
-        seconds = back() if back is not None else None
-        if seconds is None:
+        away from an object it saw only from elsewhere, or that only now shows: where the
+        world offers ``lookouts`` (and ``walk_to`` and ``stance``), the robot walks to each
+        in turn, but the one it stands at (its last look was from there), and looks. The
+        belief with the objects the first fruitful look adds, or None when none adds any."""
+        lookouts = getattr(self.world, "lookouts", None)
+        if lookouts is None:
             return None
-        self.result.robot_time += seconds
-        after = self.perceive(belief)
-        found = sorted(set(after.ids()) - set(belief.ids()))
-        self.result.trace.append({"look": "home", "robot_time": round(seconds, 4),
-                                  "found": found})
-        return after if found else None
+        here = self.world.stance
+        for where in lookouts():
+            if where == here:
+                continue
+            seconds = self.world.walk_to(where)
+            self.result.robot_time += seconds
+            after = self.perceive(belief)
+            found = sorted(set(after.ids()) - set(belief.ids()))
+            self.result.trace.append({"look": [where.x, where.y, where.yaw],
+                                      "robot_time": round(seconds, 4), "found": found})
+            if found:
+                return after
+        return None
 
     def _decide(self, belief: Belief):
         """The method's decision, within what is left of the timeout; None when it failed:
