@@ -235,11 +235,10 @@ class Episode:
         world offers ``lookouts`` (and ``walk_to`` and ``stance``), the robot walks to each
         in turn, but the one it stands at (its last look was from there), and looks. The
         belief with the objects the first fruitful look adds, or None when none adds any."""
-        lookouts = getattr(self.world, "lookouts", None)
-        if lookouts is None:
+        if not all(hasattr(self.world, a) for a in ("lookouts", "walk_to", "stance")):
             return None
         here = self.world.stance
-        for where in lookouts():
+        for where in self.world.lookouts():
             if where == here:
                 continue
             seconds = self.world.walk_to(where)

@@ -55,6 +55,10 @@ class Executor(Protocol):
 
     def close(self) -> None: ...
 
+    # Optional, for a robot whose camera moves with it (sim/pybullet_world.py): ``stance``
+    # (where it stands), ``lookouts()`` (where to look from before the task is called done)
+    # and ``walk_to(stance) -> robot seconds``; the loop uses them when all three are there.
+
 
 @dataclass(frozen=True)
 class SimulatorEntry:
