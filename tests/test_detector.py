@@ -255,3 +255,17 @@ def test_a_step_aside_shows_what_the_tote_hides_from_home():
         world.close()
     assert aside.T_world_cam[1, 3] == pytest.approx(home.T_world_cam[1, 3] - 0.2)
     assert seen(home) < 200 and seen(aside) > 2 * seen(home)
+
+
+def test_points_below_a_height_gap_are_not_the_instances():
+    """A mask that spills onto the table below a stacked item must not put its bottom on the
+    table; an item's own sides (no gap) and a spill of half the points or more are kept."""
+    rng = np.random.default_rng(0)
+    item = np.column_stack([rng.uniform(0, 0.05, (200, 2)), rng.uniform(0.85, 0.95, 200)])
+    spill = np.column_stack([rng.uniform(0, 0.05, (12, 2)), np.full(12, 0.80)])
+    kept = geometry._attached(np.vstack([item, spill]))
+    assert len(kept) == 200 and kept[:, 2].min() >= 0.85
+    side = np.column_stack([rng.uniform(0, 0.05, (200, 2)), np.linspace(0.80, 0.95, 200)])
+    assert len(geometry._attached(side)) == 200
+    half = np.vstack([item[:100], np.column_stack([item[:100, :2], np.full(100, 0.80)])])
+    assert len(geometry._attached(half)) == 200

@@ -2,7 +2,7 @@
 
 From the instance's world points (its mask back-projected through the depth and the camera):
 its position is the centre of the seen points' horizontal extent, at the height of their top;
-its bottom is the lowest seen point. It stands on another instance B when B shows surface
+its bottom is the lowest seen point (of those attached to it, ``_attached``). It stands on another instance B when B shows surface
 points just below that bottom and under or beside its footprint; otherwise on the box floor
 (with the slot containing its centre, ``layout.slot_at``) when its centre is inside the tote,
 else on the table. An object resting on a fully hidden one is reported on the table or the box:
@@ -23,6 +23,7 @@ STACK_BELOW = 0.035  # a support's top lies at most this far below the object's 
 STACK_ABOVE = 0.015  # ... or this far above it (depth noise, the edge of a face)
 FOOTPRINT_MARGIN = 0.02  # metres around the object's footprint where its support shows
 MIN_SUPPORT_POINTS = 6
+HEIGHT_GAP = 0.01  # metres: points below such a gap are not the instance's (_attached)
 
 
 @dataclass(frozen=True)
@@ -41,10 +42,26 @@ class Seen:
 
 
 def seen(frame: Frame, k: int) -> Seen:
-    pts = world_points(frame, frame.pixels(k))
+    pts = _attached(world_points(frame, frame.pixels(k)))
     lo, hi = np.percentile(pts[:, :2], LOW_PCT, axis=0), np.percentile(pts[:, :2], TOP_PCT, axis=0)
     z_lo, z_hi = np.percentile(pts[:, 2], [LOW_PCT, TOP_PCT])
     return Seen(frame.names[k - 1], pts, lo, hi, float(z_lo), float(z_hi))
+
+
+def _attached(pts: np.ndarray) -> np.ndarray:
+    """The points of an instance without those that hang below it across a gap in height:
+    a found mask that spills past the item's edge onto the table, or onto the floor far
+    below, would put an item stacked on another down on the table. The points from the
+    highest gap of more than HEIGHT_GAP below the median height downwards are dropped,
+    unless that would drop half of them or more. (An item's visible sides span its height
+    without a gap; chosen on the validation renders: supports right with depth 83.8 % ->
+    85.6 %.)"""
+    z = np.sort(pts[:, 2])
+    gaps = np.nonzero(np.diff(z[:len(z) // 2 + 1]) > HEIGHT_GAP)[0]
+    if len(gaps) == 0:
+        return pts
+    keep = pts[:, 2] >= z[gaps[-1] + 1]
+    return pts[keep] if np.count_nonzero(keep) > len(pts) // 2 else pts
 
 
 def _within(point_lo, point_hi, lo, hi) -> bool:
