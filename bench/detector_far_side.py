@@ -26,38 +26,43 @@ def turned(jittered):
 
     cx, cy = layout.TABLE_CENTER
 
+    def mirror(p):
+        return 2 * cx - p[0], 2 * cy - p[1], p[2]
+
     def pose(rng):
         cam = jittered(rng)
-        mirror = lambda p: (2 * cx - p[0], 2 * cy - p[1], p[2])  # noqa: E731
         return camera.CameraPose(mirror(cam.eye), mirror(cam.target), cam.fov, cam.size)
 
     return pose
 
 
+def _count(least: int):
+    """An argparse type: an integer of at least ``least`` (else argparse's one-line error)."""
+    def parse(text: str) -> int:
+        if not text.lstrip("-").isdigit() or int(text) < least:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {least}, got {text!r}")
+        return int(text)
+    return parse
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--scenes", type=int, default=100)
-    ap.add_argument("--start", type=int, default=200, help="first scene of the stream")
-    ap.add_argument("--split", default="val", help="seed stream: val or test")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--scenes", type=_count(1), default=100)
+    ap.add_argument("--start", type=_count(0), default=200, help="first scene of the stream")
+    ap.add_argument("--split", choices=("val", "test"), default="val", help="seed stream")
+    ap.add_argument("--seed", type=_count(0), default=0)
     args = ap.parse_args()
 
-    from lesample.detector import scenes
+    from lesample.detector.data import jittered_camera
+    from lesample.detector.scenes import scenes
     from lesample.detector.evaluate import evaluate_renders
     from lesample.detector.model import ImageDetector
 
     detector = ImageDetector()
-    home = scenes.jittered_camera
-    out = {}
-    for side, cam in (("home", home), ("far", turned(home))):
-        scenes.jittered_camera = cam
-        try:
-            found = evaluate_renders(detector, scenes.scenes(args.split, args.scenes, args.seed,
-                                                             start=args.start))
-        finally:
-            scenes.jittered_camera = home
-        out[side] = {k: found[k] for k in KEYS}
-        print(f"{side}: {json.dumps(out[side])}", flush=True)
+    for side, pose in (("home", jittered_camera), ("far", turned(jittered_camera))):
+        rendered = scenes(args.split, args.scenes, args.seed, start=args.start, pose=pose)
+        found = evaluate_renders(detector, rendered)
+        print(f"{side}: {json.dumps({k: found[k] for k in KEYS})}", flush=True)
 
 
 if __name__ == "__main__":

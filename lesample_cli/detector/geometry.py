@@ -2,10 +2,10 @@
 
 From the instance's world points (its mask back-projected through the depth and the camera):
 its position is the centre of the seen points' horizontal extent, at the height of their top;
-its bottom is the lowest seen point (of those attached to it, ``_attached``). It stands on another instance B when B shows surface
-points just below that bottom and under or beside its footprint; otherwise on the box floor
-(with the slot containing its centre, ``layout.slot_at``) when its centre is inside the tote,
-else on the table. An object resting on a fully hidden one is reported on the table or the box:
+its bottom is the lowest seen point (of those attached to it, ``_attached``). It stands on
+another instance B when B shows surface points just below that bottom and under or beside its
+footprint; otherwise on the box floor (with the slot containing its centre,
+``layout.slot_at``) when its centre is inside the tote, else on the table. An object resting on a fully hidden one is reported on the table or the box:
 what cannot be seen cannot be a support, and it joins the belief when it is uncovered.
 """
 

@@ -6,7 +6,7 @@ only as a label, never as an input to perception.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterator
+from typing import Callable, Iterator
 
 import numpy as np
 
@@ -26,21 +26,26 @@ class Rendered:
 
 
 def render_scene(stage: ClutterStage, split: str, index: int, seed: int,
-                 items: tuple[int, int] = ITEMS) -> Rendered:
+                 items: tuple[int, int] = ITEMS,
+                 pose: Callable[[np.random.Generator], camera.CameraPose] = jittered_camera
+                 ) -> Rendered:
+    """Scene ``index`` of ``split``, seen from ``pose(rng)`` (the jittered head camera)."""
     rng = np.random.default_rng(scene_seed(split, index, seed))
     bodies = stage.arrange(rng, items)
-    frame = camera.render(stage.client, bodies, jittered_camera(rng), random_light(rng))
+    frame = camera.render(stage.client, bodies, pose(rng), random_light(rng))
     cls_of = {body: cls for cls, body in stage.pool}
     return Rendered(frame, {n: cls_of[b] for n, b in bodies.items()},
                     {n: stage.support[n] for n in bodies})
 
 
 def scenes(split: str, n_scenes: int, seed: int, start: int = 0,
-           items: tuple[int, int] = ITEMS) -> Iterator[Rendered]:
+           items: tuple[int, int] = ITEMS,
+           pose: Callable[[np.random.Generator], camera.CameraPose] = jittered_camera
+           ) -> Iterator[Rendered]:
     stage = ClutterStage()
     try:
         for index in range(start, start + n_scenes):
-            yield render_scene(stage, split, index, seed, items)
+            yield render_scene(stage, split, index, seed, items, pose)
     finally:
         stage.close()
 
