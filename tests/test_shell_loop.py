@@ -244,8 +244,9 @@ def test_replay_walks_the_last_looks_and_skips_failed_decisions():
     steps = _steps({"result": {"trace": trace}}, "run.json")
     assert [s.get("action") for s in steps] == ["(pick o1)", None]
     assert _stance(steps[1]) == Stance(0.0, -0.2, 0.0)
-    with pytest.raises(FormatError, match="expected each step to have an 'action'"):
-        _steps({"result": {"trace": [{"look": "home"}]}}, "run.json")
+    for bad in ("home", [float("nan"), 0.0, 0.0]):
+        with pytest.raises(FormatError, match="expected each step to have an 'action'"):
+            _steps({"result": {"trace": [{"look": bad}]}}, "run.json")
 
 
 def test_show_previews_a_scene(tmp_path):

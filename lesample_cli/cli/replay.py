@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import click
 
 from lesample.cli.common import OUTPUT, exit_codes
@@ -17,7 +19,8 @@ def _steps(record: dict, source: str) -> list[dict]:
         raise FormatError("result.trace: expected a list of steps (mappings)", source=source)
     steps = [s for s in trace if "decision" not in s]
     if not all(isinstance(s.get("action"), str) or _stance(s) for s in steps):
-        raise FormatError("result.trace: expected each step to have an 'action'", source=source)
+        raise FormatError("result.trace: expected each step to have an 'action' or a 'look' "
+                          "of three finite numbers", source=source)
     return steps
 
 
@@ -27,7 +30,8 @@ def _stance(step: dict):
 
     where = step.get("look")
     if not (isinstance(where, list) and len(where) == 3 and
-            all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in where)):
+            all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                for v in where)):
         return None
     return Stance(*map(float, where))
 
