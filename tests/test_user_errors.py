@@ -474,3 +474,21 @@ def test_report_to_dash_is_refused_not_a_folder_called_dash(made, tmp_path):
     one_line(run_cli("report", made / "results.jsonl", "-o", "-", cwd=tmp_path),
              errors.FILE_ERROR, "-:", "not stdout")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_results_record_with_a_bad_optional_count_is_one_line(made, tmp_path):
+    """Found by the fuzz test in CI: put_downs null crashed the report (TypeError). Null now
+    means 'count them from the trace', as for an older record; a wrong type is one line."""
+    import json
+
+    record = json.loads((made / "results.jsonl").read_text().splitlines()[0])
+    record["result"]["put_downs"] = None
+    path = tmp_path / "null.jsonl"
+    path.write_text(json.dumps(record) + "\n")
+    done = run_cli("report", path, "--no-figures", "-o", tmp_path / "out")
+    assert done.returncode == 0, done.stderr
+    record["result"]["put_downs"] = "two"
+    path.write_text(json.dumps(record) + "\n")
+    one_line(run_cli("report", path, "--no-figures", "-o", tmp_path / "out2"),
+             errors.FORMAT_ERROR, "line 1: result.put_downs")
+    assert not (tmp_path / "out2").exists()

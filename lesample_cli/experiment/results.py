@@ -26,7 +26,9 @@ RECORD_FORMAT = "lesample-run"
 RESULT_FIELDS = {"success": bool, "timed_out": bool, "items_packed": int, "mistakes": int,
                  "actions": int, "plan_calls": int, "decisions": int, "episode_time": float,
                  "time_per_action": float, "planning_time": float, "motion_time": float,
-                 "robot_time": float, "wall_time": float}
+                 "robot_time": float, "wall_time": float, "items_total": int}
+# Fields the report reads when they hold a value (null: not counted, or an older record)
+OPTIONAL_FIELDS = {"put_downs": int, "wasted_actions": int}
 KEY_FIELDS = {"method": str, "scene": str, "noise": str, "key": str}
 
 
@@ -76,7 +78,11 @@ def check_record(record: Any, number: int, source: str) -> None:
         why = _type_error(result[name], kind)
         if why:
             raise fail(f"result.{name}: {why}")
-    if "put_downs" not in result:  # an older record: the report counts them in its trace
+    for name, kind in OPTIONAL_FIELDS.items():
+        why = None if result.get(name) is None else _type_error(result[name], kind)
+        if why:
+            raise fail(f"result.{name}: {why}")
+    if result.get("put_downs") is None:  # an older record: the report counts them in its trace
         trace = result.get("trace", [])
         if not isinstance(trace, list) or not all(isinstance(s, dict) for s in trace):
             raise fail("result.trace: expected a list of steps (mappings)")

@@ -60,7 +60,8 @@ def rows(records: Iterable[RunRecord]) -> list[Row]:
                   "items_total": r["items_total"]}
         if r.get("wasted_actions") is not None:
             values["wasted_actions"] = r["wasted_actions"]
-        values["put_downs"] = r["put_downs"] if "put_downs" in r else _put_downs(r.get("trace", []))
+        values["put_downs"] = r["put_downs"] if r.get("put_downs") is not None else \
+            _put_downs(r.get("trace", []))
         out.append(Row(rec.method, rec.scene, float(rec.entropy), condition(rec),
                        int(rec.run or 0), values, rec.seed, bool(r.get("validated", True)),
                        rec.noise, rec.wrong_top, rec.recovery))
