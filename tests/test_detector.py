@@ -204,6 +204,29 @@ def test_core_targets_split_touching_instances():
         assert labels.argmax() > 0 and labels.max() > 0.9 * (truth == k).sum()
 
 
+def test_segmenter_batches_keep_crops_and_targets_aligned():
+    """A crop, its mirror and its noise keep each output pixel over its own 4 x 4 pixels."""
+    from types import SimpleNamespace
+
+    from lesample.detector import segment, train_seg
+    from lesample.detector.scenes import SegSet
+
+    n, h, w = 3, 64, 96
+    truth = np.zeros((h, w), np.int32)
+    truth[8:40, 4:36] = 1  # an object on the left, on whole output pixels
+    rgb = np.zeros((n, h, w, 3), np.uint8)
+    rgb[:, truth > 0] = 255
+    target = np.clip(segment.targets(truth) * 255 + 0.5, 0, 255).astype(np.uint8)
+    data = SegSet(rgb, np.zeros((n, h, w), np.float16), np.ones(n, bool), np.stack([target] * n))
+    cfg = SimpleNamespace(seg_batch=16, seg_crop=48)
+    gen = torch.Generator().manual_seed(0)
+    x, y = train_seg._batch(data, cfg, gen, train_seg.noise_bank(cfg, gen))
+    assert x.shape == (16, 5, 48, 48) and y.shape == (16, 2, 12, 12)
+    bright = x[:, 0].reshape(16, 12, 4, 12, 4).mean(dim=(2, 4)) > 0
+    assert torch.equal(bright, y[:, 0] > 0.5)
+    assert segment.SegNet(8)(x[:2]).shape == (2, 2, 12, 12)  # full-resolution in, 1/4 out
+
+
 def test_the_table_plane_is_fitted_from_depth_alone():
     from lesample.detector import segment
 

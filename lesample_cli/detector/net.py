@@ -92,8 +92,10 @@ class Classifier:
                 "crop": CROP, "temperature": float(self.temperature),
                 "state_dict": self.net.state_dict(), "meta": self.meta}
         if self.segmenter is not None:
+            from lesample.detector.segment import INPUT
+
             data["segmenter"] = {"state_dict": self.segmenter.net.state_dict(),
-                                 "width": self.segmenter.net.width}
+                                 "width": self.segmenter.net.width, "input": INPUT}
         torch.save(data, path if hasattr(path, "write") else str(path))
 
 
@@ -127,10 +129,14 @@ def load_classifier(path: str | Path | None = None,
 
 def _segmenter(data: Any, source: str):
     """The segmenter stored beside the classifier, or None (weights of an older version)."""
-    from lesample.detector.segment import SegNet, Segmenter
+    from lesample.detector.segment import INPUT, SegNet, Segmenter
 
     if data is None:
         return None
+    if isinstance(data, dict) and data.get("input", "half") != INPUT:
+        raise FormatError(f"the segmenter was trained on {data.get('input', 'half')}-resolution "
+                          f"input, this lesample feeds it {INPUT} (retrain: lesample "
+                          "train-detector)", source=source)
     try:
         net = SegNet(int(data["width"]))
         net.load_state_dict(data["state_dict"])

@@ -52,12 +52,12 @@ def scenes(split: str, n_scenes: int, seed: int, start: int = 0,
 
 @dataclass
 class SegSet:
-    """The segmenter's training set: its inputs at half resolution and its targets."""
+    """The segmenter's training set: its inputs at full resolution and its targets."""
 
     rgb: np.ndarray  # (N, h, w, 3) uint8
     height: np.ndarray  # (N, h, w) float16, the network's height channel (decimetres)
     has_depth: np.ndarray  # (N,) bool: a table plane was found
-    target: np.ndarray  # (N, 2, h/2, w/2) uint8: object, core depth, times 255
+    target: np.ndarray  # (N, 2, h/4, w/4) uint8: object, core depth, times 255
 
     @staticmethod
     def concat(parts: list["SegSet"]) -> "SegSet":
@@ -68,9 +68,9 @@ class SegSet:
 def seg_sample(frame: Frame) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray]:
     height = segment.height_map(frame.depth, frame.K)
     x = segment.net_input(frame.rgb, height)
-    rgb = np.clip((x[:3] + 1.0) * 127.5 + 0.5, 0, 255).astype(np.uint8)
+    h, w = x.shape[1:]
     target = np.clip(segment.targets(frame.instances) * 255 + 0.5, 0, 255).astype(np.uint8)
-    return np.moveaxis(rgb, 0, 2), x[3].astype(np.float16), height is not None, target
+    return frame.rgb[:h, :w].copy(), x[3].astype(np.float16), height is not None, target
 
 
 def seg_set(samples: list[tuple]) -> SegSet:

@@ -1,7 +1,8 @@
 """Class-agnostic instance segmentation from pixels: RGB, and depth when there is depth.
 
-A small plain-torch encoder-decoder (``SegNet``) looks at the image at half resolution and
-gives, at quarter resolution, two maps per pixel: *object* (any grocery item, as opposed to
+A small plain-torch encoder-decoder (``SegNet``) looks at the full-resolution image, each
+2 x 2 block of pixels folded into channels (space to depth), so that its layers run at half
+resolution but see every pixel; it gives, at quarter resolution, two maps per pixel: *object* (any grocery item, as opposed to
 table, tote, robot, distractors and sky) and *core* (how deep inside its own instance the
 pixel lies: the distance to the instance's border divided by the instance's largest such
 distance, so 1 at the centre of every instance, small or large). Instances are the connected
@@ -26,10 +27,16 @@ import torch
 from torch import nn
 
 IN_CHANNELS = 5  # R, G, B, height above the table (decimetres), depth present
-SCALE_IN, SCALE_OUT = 2, 4  # the network's input and output, in image pixels per pixel
-CORE = 0.45  # a core pixel lies this deep inside its instance (0 border .. 1 centre)
+FOLD = 2  # the network folds each FOLD x FOLD block of the image into channels
+SCALE_OUT = 4  # image pixels per output pixel
+INPUT = "full-fold2"  # the input's layout, recorded with the weights (was half-resolution)
+# Chosen on the 120 validation renders with the weights of 2026-12-15 (third session): F1
+# with depth / RGB alone 0.876 / 0.833 as before (0.45, 4, no mirror), 0.886 / 0.850 with
+# the mirror, 0.895 / 0.857 with MIN_CORE 10, 0.902 with depth's CORE 0.40 (0.847 for RGB).
+CORE = 0.45  # a core pixel lies this deep inside its instance (0 border .. 1 centre) ...
+CORE_DEPTH = 0.40  # ... with depth, whose cores are sharper
 OBJECT = 0.5
-MIN_CORE = 4  # output pixels of a core (chosen on the validation renders)
+MIN_CORE = 10  # output pixels of a core
 MIN_REGION = 4  # output pixels of an object region with no core that is an instance
 HEIGHT_SCALE = 10.0  # metres -> decimetres
 PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the height map
@@ -41,17 +48,29 @@ def _conv(cin: int, cout: int, stride: int = 1) -> nn.Sequential:
                          nn.BatchNorm2d(cout), nn.ReLU(inplace=True))
 
 
+def fold(x: torch.Tensor) -> torch.Tensor:
+    """(N, C, H, W) -> (N, C * 4, H / 2, W / 2): each 2 x 2 block of pixels into channels, in
+    ``pixel_unshuffle``'s order (channel c * 4 + 2 * row + column), by a reshape (pixel_unshuffle
+    took 4 ms of a frame here)."""
+    n, c, h, w = x.shape
+    return x.reshape(n, c, h // FOLD, FOLD, w // FOLD, FOLD).permute(0, 1, 3, 5, 2, 4) \
+        .reshape(n, c * FOLD * FOLD, h // FOLD, w // FOLD)
+
+
 class SegNet(nn.Module):
-    """Input (N, 5, H, W), H and W multiples of 8; output (N, 2, H/2, W/2) logits: object, core.
-    An encoder to 1/8 of the input and a light top-down path back to 1/2 (feature-pyramid
-    style: the coarse features upsampled and added to a 1x1 projection of the finer ones)."""
+    """Input (N, 5, H, W), the image at full resolution, H and W multiples of 16; output
+    (N, 2, H/4, W/4) logits: object, core. Each 2 x 2 block of pixels becomes 20 channels
+    (``pixel_unshuffle``: a 1-pixel seam between two items is still there, where an average
+    would blur it), then an encoder to 1/16 of the image and a light top-down path back to
+    1/4 (feature-pyramid style: the coarse features upsampled and added to a 1x1
+    projection of the finer ones)."""
 
     def __init__(self, width: int = 12):
         super().__init__()
         w = self.width = width
-        self.stem = nn.Sequential(_conv(IN_CHANNELS, w, 2), _conv(w, w))  # 1/2 of the input
-        self.down1 = nn.Sequential(_conv(w, 2 * w, 2), _conv(2 * w, 2 * w))  # 1/4
-        self.down2 = nn.Sequential(_conv(2 * w, 4 * w, 2), _conv(4 * w, 4 * w))  # 1/8
+        self.stem = nn.Sequential(_conv(IN_CHANNELS * FOLD ** 2, w, 2), _conv(w, w))  # 1/4
+        self.down1 = nn.Sequential(_conv(w, 2 * w, 2), _conv(2 * w, 2 * w))  # 1/8
+        self.down2 = nn.Sequential(_conv(2 * w, 4 * w, 2), _conv(4 * w, 4 * w))  # 1/16
         self.top2 = nn.Conv2d(4 * w, 2 * w, 1)
         self.fuse1 = _conv(2 * w, 2 * w)
         self.top1 = nn.Conv2d(2 * w, w, 1)
@@ -60,7 +79,7 @@ class SegNet(nn.Module):
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         up = nn.functional.interpolate
-        s0 = self.stem(x)
+        s0 = self.stem(fold(x))
         s1 = self.down1(s0)
         s2 = self.down2(s1)
         f1 = self.fuse1(s1 + up(self.top2(s2), scale_factor=2, mode="nearest"))
@@ -82,27 +101,23 @@ def fit_table_plane(depth: np.ndarray, K: np.ndarray, rng: np.random.Generator |
     if len(pts) < 100:
         return None
     area = pts[:, 2] ** 2  # a pixel sees an area growing with depth squared: score metric area
-    planes = []
     trios = rng.integers(0, len(pts), size=(iterations, 3))
-    for a, b, c in trios:
-        n = np.cross(pts[b] - pts[a], pts[c] - pts[a])
-        norm = np.linalg.norm(n)
-        if norm < 1e-9:
-            continue
-        n = n / norm
-        if n[1] > 0:  # camera y points down: the table's normal points up, to -y
-            n = -n
-        if n[1] > -0.3:  # a wall, not a table, seen from above
-            continue
-        d = float(n @ pts[a])
-        planes.append((float(area[np.abs(pts @ n - d) < PLANE_TOL].sum()), n, d))
-    if not planes:
+    first = pts[trios[:, 0]]
+    n = np.cross(pts[trios[:, 1]] - first, pts[trios[:, 2]] - first)
+    norm = np.linalg.norm(n, axis=1)
+    ok = norm >= 1e-9
+    n, first = n[ok] / norm[ok, None], first[ok]
+    n[n[:, 1] > 0] *= -1  # camera y points down: the table's normal points up, to -y
+    facing = n[:, 1] <= -0.3  # else a wall, not a table, seen from above
+    n, first = n[facing], first[facing]
+    if not len(n):
         return None
-    score, n, d = max(planes, key=lambda t: t[0])
-    if score < MIN_PLANE_SHARE * area.sum():
+    d = np.einsum("ij,ij->i", n, first)
+    scores = area @ (np.abs(pts @ n.T - d) < PLANE_TOL)  # every plane's area at once
+    k = int(np.argmax(scores))
+    if scores[k] < MIN_PLANE_SHARE * area.sum():
         return None
-    best = (n, d)
-    n, d = best
+    n, d = n[k], float(d[k])
     inliers = pts[np.abs(pts @ n - d) < PLANE_TOL]
     centre = inliers.mean(axis=0)  # least-squares refinement on the inliers
     _, _, vt = np.linalg.svd(inliers - centre, full_matrices=False)
@@ -136,22 +151,15 @@ def height_map(depth: np.ndarray, K: np.ndarray) -> np.ndarray | None:
     return np.where(ok, height, np.float32(0.0))
 
 
-def _area_down(image: np.ndarray, k: int) -> np.ndarray:
-    h, w = image.shape[:2]
-    h, w = h - h % k, w - w % k
-    img = image[:h, :w].astype(np.float32)
-    return img.reshape(h // k, k, w // k, k, *img.shape[2:]).mean(axis=(1, 3))
-
-
 def net_input(rgb: np.ndarray, height: np.ndarray | None) -> np.ndarray:
-    """(5, H/2, W/2) float32: RGB in [-1, 1], height above the table (decimetres, clipped),
-    depth present; cropped to a multiple of 16 image pixels."""
+    """(5, H, W) float32 at full resolution: RGB in [-1, 1], height above the table
+    (decimetres, clipped), depth present; cropped to a multiple of 16 pixels."""
     h, w = rgb.shape[:2]
     h, w = h - h % 16, w - w % 16
-    out = np.zeros((IN_CHANNELS, h // SCALE_IN, w // SCALE_IN), np.float32)
-    out[:3] = np.moveaxis(_area_down(rgb[:h, :w], SCALE_IN), 2, 0) / 127.5 - 1.0
+    out = np.zeros((IN_CHANNELS, h, w), np.float32)
+    out[:3] = np.moveaxis(rgb[:h, :w], 2, 0).astype(np.float32) / 127.5 - 1.0
     if height is not None:
-        out[3] = np.clip(_area_down(height[:h, :w], SCALE_IN) * HEIGHT_SCALE, -0.5, 3.0)
+        out[3] = np.clip(height[:h, :w] * HEIGHT_SCALE, -0.5, 3.0)
         out[4] = 1.0
     return out
 
@@ -191,7 +199,7 @@ class Segmentation:
 
 
 def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int],
-                        obj_full: np.ndarray) -> Segmentation:
+                        obj_full: np.ndarray, core_at: float = CORE) -> Segmentation:
     """Connected cores, each object pixel joined to the nearest core of its own connected
     object region (a region with no core is one instance of its own), at the maps'
     resolution; then carried to ``shape`` and cut by ``obj_full``, the full-resolution
@@ -200,7 +208,7 @@ def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int
 
     fg = obj > OBJECT
     regions, _ = ndimage.label(fg)
-    seeds, n = ndimage.label(fg & (core > CORE))
+    seeds, n = ndimage.label(fg & (core > core_at))
     sizes = np.bincount(seeds.ravel(), minlength=n + 1)
     seeds[(sizes < MIN_CORE)[seeds]] = 0
     low = np.zeros(obj.shape, np.int32)
@@ -228,10 +236,13 @@ def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int
 
 
 class Segmenter:
-    """A trained SegNet in eval mode."""
+    """A trained SegNet in eval mode. With ``mirror`` (the default) it also looks at the
+    image mirrored left to right and averages the two answers' logits (test-time
+    augmentation: on the validation renders F1 0.876 -> 0.886 with depth, 0.833 -> 0.850
+    without, for about 13 ms)."""
 
-    def __init__(self, net: SegNet, meta: dict | None = None):
-        self.net, self.meta = net.eval(), dict(meta or {})
+    def __init__(self, net: SegNet, meta: dict | None = None, mirror: bool = True):
+        self.net, self.meta, self.mirror = net.eval(), dict(meta or {}), mirror
 
     @torch.no_grad()
     def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> tuple[np.ndarray, ...]:
@@ -243,6 +254,8 @@ class Segmenter:
         torch.set_num_threads(1)
         try:
             logits = self.net(x)
+            if self.mirror:  # one pass each: faster here than a batch of two
+                logits = (logits + self.net(x.flip(3)).flip(3)) / 2
         finally:
             torch.set_num_threads(threads)
         prob = torch.sigmoid(logits)
@@ -256,7 +269,8 @@ class Segmenter:
 
     def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:
         obj, core, obj_full = self.maps(rgb, height)
-        return instances_from_maps(obj, core, rgb.shape[:2], obj_full)
+        return instances_from_maps(obj, core, rgb.shape[:2], obj_full,
+                                   CORE if height is None else CORE_DEPTH)
 
 
 # --- with depth: split an instance whose top faces stand at different heights --------------

@@ -4,7 +4,8 @@ Each step draws a batch of scenes and a square crop of each (the network is full
 convolutional, so it trains on crops and runs on the whole image), with colour noise, a
 mirror, jittered height (depth noise) and, on 40 % of the samples, no depth at all: one
 network for RGB-D and RGB. Loss: binary cross-entropy on the object map and on the core
-depth (a soft target in [0, 1]).
+depth (a soft target in [0, 1]). On a CPU with native bfloat16 the forward pass runs in
+bfloat16 autocast (the loss, the optimiser and the weights stay float32).
 """
 
 from __future__ import annotations
@@ -17,36 +18,58 @@ import torch
 from torch import nn
 
 from lesample.detector.scenes import SegSet
-from lesample.detector.segment import SegNet, Segmenter
+from lesample.detector.segment import SCALE_OUT, SegNet, Segmenter
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
 THREADS = 2  # fixed, so a seed gives the same weights; the renders are done by then
 
 
-def _batch(data: SegSet, cfg, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+BANK_MARGIN = 64  # the noise bank is this much larger than a crop: its offsets
+
+
+def noise_bank(cfg, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+    """Pixel noise for colour (0.03) and height (0.02 dm), drawn once: each crop takes it at
+    its own random offset (drawing fresh full-resolution noise for every crop took longer
+    than the network's step)."""
+    side = cfg.seg_crop + BANK_MARGIN
+    return (0.03 * torch.randn(side, side, 3, generator=gen),
+            0.02 * torch.randn(side, side, generator=gen))
+
+
+def _batch(data: SegSet, cfg, gen: torch.Generator,
+           bank: tuple[torch.Tensor, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+    """A batch of augmented crops, (B, 5, c, c) in channels-last memory, and their targets:
+    colour gain per channel, an offset and pixel noise; height scaled by a few percent and
+    noise; no depth at all on a share; mirrored on half."""
     n, h, w = data.height.shape
-    c = cfg.seg_crop
-    idx = torch.randint(0, n, (cfg.seg_batch,), generator=gen).numpy()
-    ys = (torch.randint(0, (h - c) // 2 + 1, (cfg.seg_batch,), generator=gen) * 2).numpy()
-    xs = (torch.randint(0, (w - c) // 2 + 1, (cfg.seg_batch,), generator=gen) * 2).numpy()
-    rgb = np.stack([data.rgb[i, y:y + c, x:x + c] for i, y, x in zip(idx, ys, xs)])
-    height = np.stack([data.height[i, y:y + c, x:x + c] for i, y, x in zip(idx, ys, xs)])
-    target = np.stack([data.target[i, :, y // 2:(y + c) // 2, x // 2:(x + c) // 2]
-                       for i, y, x in zip(idx, ys, xs)])
-    b = cfg.seg_batch
-    x = torch.from_numpy(rgb).permute(0, 3, 1, 2).float() / 127.5 - 1.0
-    gain = 1 + 0.12 * torch.randn(b, 3, 1, 1, generator=gen)
+    b, c, k = cfg.seg_batch, cfg.seg_crop, SCALE_OUT  # a crop starts on an output pixel
+    idx = torch.randint(0, n, (b,), generator=gen).numpy()
+    ys = (torch.randint(0, (h - c) // k + 1, (b,), generator=gen) * k).numpy()
+    xs = (torch.randint(0, (w - c) // k + 1, (b,), generator=gen) * k).numpy()
+    at = torch.randint(0, BANK_MARGIN + 1, (b, 2), generator=gen).numpy()
+    gain = 1 + 0.12 * torch.randn(b, 1, 1, 3, generator=gen)
     offset = 0.10 * torch.randn(b, 1, 1, 1, generator=gen)
-    x = (x * gain + offset + 0.03 * torch.randn(x.shape, generator=gen)).clamp(-1, 1)
-    hgt = torch.from_numpy(height.astype(np.float32))[:, None]
-    hgt = hgt * (1 + 0.05 * torch.randn(b, 1, 1, 1, generator=gen)) \
-        + 0.02 * torch.randn(hgt.shape, generator=gen)
+    scale = 1 + 0.05 * torch.randn(b, 1, 1, generator=gen)
     depth = torch.from_numpy(data.has_depth[idx]) & (torch.rand(b, generator=gen) >= NO_DEPTH)
-    depth = depth.float().view(b, 1, 1, 1)
-    inp = torch.cat([x, hgt * depth, depth.expand(b, 1, c, c)], dim=1)
-    tgt = torch.from_numpy(target).float() / 255.0
-    flip = (torch.rand(b, generator=gen) < 0.5).view(b, 1, 1, 1)
-    return torch.where(flip, inp.flip(3), inp), torch.where(flip, tgt.flip(3), tgt)
+    flip = torch.nonzero(torch.rand(b, generator=gen) < 0.5)[:, 0]
+    cut = list(zip(idx, ys, xs))
+    rgb = torch.from_numpy(np.stack([data.rgb[i, y:y + c, x:x + c] for i, y, x in cut])).float()
+    rgb.mul_(gain / 127.5).add_(offset - gain)  # (v / 127.5 - 1) * gain + offset
+    hgt = torch.from_numpy(np.stack([data.height[i, y:y + c, x:x + c] for i, y, x in cut])
+                           .astype(np.float32)).mul_(scale)
+    for j, (dy, dx) in enumerate(at):
+        rgb[j].add_(bank[0][dy:dy + c, dx:dx + c])
+        hgt[j].add_(bank[1][dy:dy + c, dx:dx + c])
+    inp = torch.empty(b, c, c, 5)
+    inp[..., :3] = rgb.clamp_(-1, 1)
+    on = depth.float().view(b, 1, 1)
+    inp[..., 3] = hgt * on
+    inp[..., 4] = on
+    tgt = torch.from_numpy(np.stack([data.target[i, :, y // k:(y + c) // k, x // k:(x + c) // k]
+                                     for i, y, x in cut])).float() / 255.0
+    inp[flip] = inp[flip].flip(2)
+    tgt[flip] = tgt[flip].flip(3)
+    return inp.permute(0, 3, 1, 2), tgt  # (B, 5, c, c) viewed over channels-last memory
 
 
 def train_segmenter(data: SegSet, cfg, log: Callable[[str], None] = print) -> Segmenter:
@@ -58,17 +81,32 @@ def train_segmenter(data: SegSet, cfg, log: Callable[[str], None] = print) -> Se
         torch.set_num_threads(threads)
 
 
+def native_bf16() -> bool:
+    """Whether this CPU does bfloat16 arithmetic natively (AMX or AVX512-BF16): there the
+    segmenter trains in bfloat16 autocast, channels-last, about 2.5 times as fast as in
+    float32 (47 against 123 ms a step of 16 crops, 2 threads); elsewhere in float32, which
+    gives other weights from the same seed."""
+    cpu = torch.cpu
+    return any(bool(getattr(cpu, probe, lambda: False)())
+               for probe in ("_is_amx_tile_supported", "_is_avx512_bf16_supported"))
+
+
 def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
     gen = torch.Generator().manual_seed(cfg.seed + 1)
-    net = SegNet(cfg.seg_width)
+    bf16 = native_bf16()
+    layout = torch.channels_last
+    net = SegNet(cfg.seg_width).to(memory_format=layout)
+    bank = noise_bank(cfg, gen)
     opt = torch.optim.AdamW(net.parameters(), lr=cfg.seg_lr, weight_decay=1e-4)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, cfg.seg_lr, total_steps=max(cfg.seg_steps, 1))
     loss_fn = nn.functional.binary_cross_entropy_with_logits
     tick, running = time.perf_counter(), 0.0
     net.train()
     for step in range(cfg.seg_steps):
-        x, y = _batch(data, cfg, gen)
-        loss = loss_fn(net(x), y)
+        x, y = _batch(data, cfg, gen, bank)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+            out = net(x)
+        loss = loss_fn(out.float(), y)
         opt.zero_grad()
         loss.backward()
         opt.step()
@@ -80,5 +118,6 @@ def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
             running = 0.0
     meta = {"seg_scenes": int(len(data.height)), "seg_steps": cfg.seg_steps,
             "seg_width": cfg.seg_width, "seg_batch": cfg.seg_batch, "seg_crop": cfg.seg_crop,
-            "seg_seconds": round(time.perf_counter() - tick, 1)}
-    return Segmenter(net.eval(), meta)
+            "seg_seconds": round(time.perf_counter() - tick, 1),
+            "seg_precision": "bfloat16 autocast" if bf16 else "float32"}
+    return Segmenter(net.to(memory_format=torch.contiguous_format).eval(), meta)
