@@ -259,9 +259,10 @@ def test_perceive_with_npy_depth_in_millimetres(captured, tmp_path):
                                                        "--intrinsics", intrinsics))
 
 
+@pytest.mark.xfail(strict=True, reason="with depth the segmenter splits the cracker box's top "
+                   "face, around the gelatin box on it, from its front face (docs/perception.md)")
 def test_rgb_d_finds_the_clear_scenes_items_and_their_stack(captured, tmp_path):
-    """An expected failure until 2026-12-15: with depth the half-resolution segmenter split the
-    cracker box's top face, around the gelatin box on it, from its front face."""
+    """Passes with a core threshold of 0.40 with depth, which merged stacks in the loop."""
     png, depth, K, pose = _alone(captured, tmp_path)
     np.save(tmp_path / "depth.npy", depth)
     belief = _perceived(png, tmp_path, "--depth", tmp_path / "depth.npy",

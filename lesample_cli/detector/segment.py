@@ -31,10 +31,11 @@ FOLD = 2  # the network folds each FOLD x FOLD block of the image into channels
 SCALE_OUT = 4  # image pixels per output pixel
 INPUT = "full-fold2"  # the input's layout, recorded with the weights (was half-resolution)
 # Chosen on the 120 validation renders with the weights of 2026-12-15 (third session): F1
-# with depth / RGB alone 0.876 / 0.833 as before (0.45, 4, no mirror), 0.886 / 0.850 with
-# the mirror, 0.895 / 0.857 with MIN_CORE 10, 0.902 with depth's CORE 0.40 (0.847 for RGB).
-CORE = 0.45  # a core pixel lies this deep inside its instance (0 border .. 1 centre) ...
-CORE_DEPTH = 0.40  # ... with depth, whose cores are sharper
+# with depth / RGB alone 0.876 / 0.833 as before (MIN_CORE 4, no mirror), 0.886 / 0.850 with
+# the mirror, 0.895 / 0.857 with MIN_CORE 10. A CORE of 0.40 with depth scored 0.902 there
+# but merged stacked items of s1, s4 and s5 in the loop (Table I: 448 of 450, wasted actions
+# doubled), so one CORE serves both.
+CORE = 0.45  # a core pixel lies this deep inside its instance (0 border .. 1 centre)
 OBJECT = 0.5
 MIN_CORE = 10  # output pixels of a core
 MIN_REGION = 4  # output pixels of an object region with no core that is an instance
@@ -199,7 +200,7 @@ class Segmentation:
 
 
 def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int],
-                        obj_full: np.ndarray, core_at: float = CORE) -> Segmentation:
+                        obj_full: np.ndarray) -> Segmentation:
     """Connected cores, each object pixel joined to the nearest core of its own connected
     object region (a region with no core is one instance of its own), at the maps'
     resolution; then carried to ``shape`` and cut by ``obj_full``, the full-resolution
@@ -208,7 +209,7 @@ def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int
 
     fg = obj > OBJECT
     regions, _ = ndimage.label(fg)
-    seeds, n = ndimage.label(fg & (core > core_at))
+    seeds, n = ndimage.label(fg & (core > CORE))
     sizes = np.bincount(seeds.ravel(), minlength=n + 1)
     seeds[(sizes < MIN_CORE)[seeds]] = 0
     low = np.zeros(obj.shape, np.int32)
@@ -269,8 +270,7 @@ class Segmenter:
 
     def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:
         obj, core, obj_full = self.maps(rgb, height)
-        return instances_from_maps(obj, core, rgb.shape[:2], obj_full,
-                                   CORE if height is None else CORE_DEPTH)
+        return instances_from_maps(obj, core, rgb.shape[:2], obj_full)
 
 
 # --- with depth: split an instance whose top faces stand at different heights --------------
