@@ -101,3 +101,19 @@ def test_an_older_records_trace_is_read_only_when_it_must_be_and_checked(tmp_pat
     with pytest.raises(FormatError) as err:
         ResultsFile(path).runs()
     assert "line 1" in str(err.value) and "result.trace" in str(err.value)
+
+
+def test_wasted_actions_count_for_packed_episodes_only(tmp_path):
+    """An episode that stopped early took fewer actions than the fewest that pack: its count
+    (negative in records of 2026-12-15) is not read, and a packed one's negative is an error."""
+    path = tmp_path / "r.jsonl"
+    failed = _record("lesample", 0, 100.0, 0, success=False, actions=9).to_dict()
+    packed = _record("lesample", 1, 100.0, 0, actions=18).to_dict()
+    path.write_text(json.dumps(failed) + "\n" + json.dumps(packed) + "\n")
+    found = rows(ResultsFile(path).runs())
+    assert [r.values.get("wasted_actions") for r in found] == [None, 2]
+    packed["result"]["wasted_actions"] = -7
+    path.write_text(json.dumps(packed) + "\n")
+    with pytest.raises(FormatError) as err:
+        ResultsFile(path).runs()
+    assert "result.wasted_actions" in str(err.value)

@@ -79,6 +79,8 @@ def check_record(record: Any, number: int, source: str) -> None:
         if why:
             raise fail(f"result.{name}: {why}")
     for name, kind in OPTIONAL_FIELDS.items():
+        if name == "wasted_actions" and not result["success"]:
+            continue  # not read for an episode that did not pack (older records count it)
         why = None if result.get(name) is None else _type_error(result[name], kind)
         if why:
             raise fail(f"result.{name}: {why}")

@@ -57,7 +57,8 @@ class EpisodeResult:
     recoveries: int = 0  # put-downs the put-back recovery made
     put_downs: int = 0  # put-down actions carried out (each one forced by an earlier pick)
     # the fewest actions that pack the true scene, and how many more this episode took (set
-    # by whoever knows the truth: runner.py; None where no closed form applies)
+    # by whoever knows the truth: runner.py; None where no closed form applies, or where the
+    # episode did not pack the scene: one that stopped early may have taken fewer)
     fewest_actions: int | None = None
     wasted_actions: int | None = None
     actions: int = 0  # actions attempted on the robot

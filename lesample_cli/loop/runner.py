@@ -61,7 +61,7 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> RunReco
         result = episode.run(lambda: planner.calls)
         heavy = {o: catalogue.is_heavy(c) for o, c in scene.classes.items()}
         result.fewest_actions = fewest_actions(scene.graph, heavy)
-        if result.fewest_actions is not None:
+        if result.fewest_actions is not None and result.success:  # unpacked: not counted
             result.wasted_actions = result.actions - result.fewest_actions
         result.plan_call_times = [round(call.seconds, 5) for call in planner.log]
         result.plan_call_cpu = [round(call.cpu, 5) for call in planner.log]

@@ -58,7 +58,7 @@ def rows(records: Iterable[RunRecord]) -> list[Row]:
                   "plan_calls": r["plan_calls"], "timed_out": float(r["timed_out"]),
                   "wall_time": r["wall_time"], "decisions": r["decisions"],
                   "items_total": r["items_total"]}
-        if r.get("wasted_actions") is not None:
+        if r.get("wasted_actions") is not None and r["success"]:  # of packed episodes only
             values["wasted_actions"] = r["wasted_actions"]
         values["put_downs"] = r["put_downs"] if r.get("put_downs") is not None else \
             _put_downs(r.get("trace", []))
