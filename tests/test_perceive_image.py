@@ -166,6 +166,17 @@ def test_wrong_shaped_weights(captured, tmp_path, catalogue):
            FORMAT_ERROR, str(weights), "do not fit")
 
 
+def test_weights_of_the_half_resolution_segmenter_are_refused(captured, tmp_path):
+    """Weights from before 2026-12-15 (no ``input`` recorded) fit the network's shapes but not
+    its input: a one-line error, not a wrong segmentation."""
+    weights = tmp_path / "old.pt"
+    data = torch.load(SHIPPED_WEIGHTS, weights_only=True)
+    del data["segmenter"]["input"]
+    torch.save(data, weights)
+    _check(invoke("perceive", captured["clear"][1], "-H", 0.3, "--weights", weights),
+           FORMAT_ERROR, str(weights), "half-resolution images", "retrain")
+
+
 def test_missing_weights(captured, tmp_path):
     _check(invoke("perceive", captured["clear"][1], "-H", 0.3, "--weights", tmp_path / "w.pt"),
            FILE_ERROR, "w.pt")

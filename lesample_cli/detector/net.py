@@ -134,9 +134,11 @@ def _segmenter(data: Any, source: str):
     if data is None:
         return None
     if isinstance(data, dict) and data.get("input", "half") != INPUT:
-        raise FormatError(f"the segmenter was trained on {data.get('input', 'half')}-resolution "
-                          f"input, this lesample feeds it {INPUT} (retrain: lesample "
-                          "train-detector)", source=source)
+        seen = "half-resolution images" if data.get("input", "half") == "half" \
+            else repr(data.get("input"))
+        raise FormatError(f"the segmenter was trained on {seen}, this lesample feeds it "
+                          "full-resolution ones (retrain: lesample train-detector)",
+                          source=source)
     try:
         net = SegNet(int(data["width"]))
         net.load_state_dict(data["state_dict"])
