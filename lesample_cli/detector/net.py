@@ -133,9 +133,9 @@ def _segmenter(data: Any, source: str):
 
     if data is None:
         return None
-    if isinstance(data, dict) and data.get("input", "half") != INPUT:
-        seen = "half-resolution images" if data.get("input", "half") == "half" \
-            else repr(data.get("input"))
+    trained_on = data.get("input", "half") if isinstance(data, dict) else INPUT
+    if trained_on != INPUT:
+        seen = "half-resolution images" if trained_on == "half" else repr(trained_on)
         raise FormatError(f"the segmenter was trained on {seen}, this lesample feeds it "
                           "full-resolution ones (retrain: lesample train-detector)",
                           source=source)

@@ -67,10 +67,12 @@ class SegSet:
 
 def seg_sample(frame: Frame) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray]:
     height = segment.height_map(frame.depth, frame.K)
-    x = segment.net_input(frame.rgb, height)
-    h, w = x.shape[1:]
+    h, w = frame.rgb.shape[:2]
+    h, w = h - h % 16, w - w % 16  # as the network's input is cropped
+    channel = np.zeros((h, w), np.float32) if height is None else \
+        segment.height_channel(height[:h, :w])
     target = np.clip(segment.targets(frame.instances) * 255 + 0.5, 0, 255).astype(np.uint8)
-    return frame.rgb[:h, :w].copy(), x[3].astype(np.float16), height is not None, target
+    return frame.rgb[:h, :w].copy(), channel.astype(np.float16), height is not None, target
 
 
 def seg_set(samples: list[tuple]) -> SegSet:

@@ -2,8 +2,8 @@
 
 A small plain-torch encoder-decoder (``SegNet``) looks at the full-resolution image, each
 2 x 2 block of pixels folded into channels (space to depth), so that its layers run at half
-resolution but see every pixel; it gives, at quarter resolution, two maps per pixel: *object* (any grocery item, as opposed to
-table, tote, robot, distractors and sky) and *core* (how deep inside its own instance the
+resolution but see every pixel; it gives, at quarter resolution, two maps per pixel:
+*object* (any grocery item, as opposed to table, tote, robot, distractors and sky) and *core* (how deep inside its own instance the
 pixel lies: the distance to the instance's border divided by the instance's largest such
 distance, so 1 at the centre of every instance, small or large). Instances are the connected
 cores (``CORE`` and above); every object pixel then joins the nearest core of its own
@@ -61,8 +61,8 @@ def fold(x: torch.Tensor) -> torch.Tensor:
 class SegNet(nn.Module):
     """Input (N, 5, H, W), the image at full resolution, H and W multiples of 16; output
     (N, 2, H/4, W/4) logits: object, core. Each 2 x 2 block of pixels becomes 20 channels
-    (``pixel_unshuffle``: a 1-pixel seam between two items is still there, where an average
-    would blur it), then an encoder to 1/16 of the image and a light top-down path back to
+    (``fold``: a 1-pixel seam between two items is still there, where an average would blur
+    it), then an encoder to 1/16 of the image and a light top-down path back to
     1/4 (feature-pyramid style: the coarse features upsampled and added to a 1x1
     projection of the finer ones)."""
 
@@ -160,9 +160,14 @@ def net_input(rgb: np.ndarray, height: np.ndarray | None) -> np.ndarray:
     out = np.zeros((IN_CHANNELS, h, w), np.float32)
     out[:3] = np.moveaxis(rgb[:h, :w], 2, 0).astype(np.float32) / 127.5 - 1.0
     if height is not None:
-        out[3] = np.clip(height[:h, :w] * HEIGHT_SCALE, -0.5, 3.0)
+        out[3] = height_channel(height[:h, :w])
         out[4] = 1.0
     return out
+
+
+def height_channel(height: np.ndarray) -> np.ndarray:
+    """The network's height input: metres above the table in decimetres, clipped."""
+    return np.clip(height * HEIGHT_SCALE, -0.5, 3.0)
 
 
 # --- training targets ----------------------------------------------------------------------
@@ -240,7 +245,7 @@ class Segmenter:
     """A trained SegNet in eval mode. With ``mirror`` (the default) it also looks at the
     image mirrored left to right and averages the two answers' logits (test-time
     augmentation: on the validation renders F1 0.876 -> 0.886 with depth, 0.833 -> 0.850
-    without, for about 13 ms)."""
+    without, for about 18 ms a frame)."""
 
     def __init__(self, net: SegNet, meta: dict | None = None, mirror: bool = True):
         self.net, self.meta, self.mirror = net.eval(), dict(meta or {}), mirror
