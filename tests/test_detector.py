@@ -227,6 +227,28 @@ def test_segmenter_batches_keep_crops_and_targets_aligned():
     assert segment.SegNet(8)(x[:2]).shape == (2, 2, 12, 12)  # full-resolution in, 1/4 out
 
 
+def test_the_inference_form_of_the_segmenter_computes_the_same_maps():
+    """Batch norms folded into the convolutions, and fold + first convolution as one 6 x 6
+    stride-4 convolution: the same function as the trained network, in float32."""
+    from lesample.detector import segment
+
+    torch.manual_seed(0)
+    net = segment.SegNet(8)
+    net.train()
+    with torch.no_grad():  # running statistics other than the initial ones
+        for _ in range(3):
+            net(torch.randn(2, 5, 64, 96) * 2 + 0.5)
+    net.eval()
+    x = torch.randn(2, 5, 64, 96)
+    fast = segment.for_inference(net)
+    assert fast.unfolded and not net.unfolded
+    with torch.no_grad():
+        slow, quick = net(x), fast(x)
+    assert quick.shape == slow.shape == (2, 2, 16, 24)
+    assert torch.allclose(quick, slow, atol=1e-4)
+    assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in fast.modules())
+
+
 def test_the_table_plane_is_fitted_from_depth_alone():
     from lesample.detector import segment
 

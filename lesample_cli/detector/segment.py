@@ -77,15 +77,43 @@ class SegNet(nn.Module):
         self.top1 = nn.Conv2d(2 * w, w, 1)
         self.fuse0 = _conv(w, w)
         self.head = nn.Conv2d(w, 2, 1)
+        self.unfolded = False  # set by ``for_inference``: the stem takes the image itself
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         up = nn.functional.interpolate
-        s0 = self.stem(fold(x))
+        s0 = self.stem(x if self.unfolded else fold(x))
         s1 = self.down1(s0)
         s2 = self.down2(s1)
         f1 = self.fuse1(s1 + up(self.top2(s2), scale_factor=2, mode="nearest"))
         f0 = self.fuse0(s0 + up(self.top1(f1), scale_factor=2, mode="nearest"))
         return self.head(f0)
+
+
+def for_inference(net: SegNet) -> SegNet:
+    """A copy of a trained ``net`` that computes the same function faster: each batch norm
+    folded into its convolution, and the fold with the first 3 x 3 stride-2 convolution
+    done as one 6 x 6 stride-4 convolution on the image itself (the fold's copy took a
+    quarter of a pass)."""
+    from copy import deepcopy
+
+    from torch.nn.utils.fusion import fuse_conv_bn_eval
+
+    fast = deepcopy(net).eval()
+    for block in fast.modules():
+        if isinstance(block, nn.Sequential) and len(block) == 3 \
+                and isinstance(block[1], nn.BatchNorm2d):
+            block[0] = fuse_conv_bn_eval(block[0], block[1])
+            block[1] = nn.Identity()
+    first = fast.stem[0][0]  # weights (out, c * 4 + 2 * dy + dx, a, b) over folded pixels
+    out, k = first.out_channels, FOLD
+    weight = first.weight.detach().reshape(out, IN_CHANNELS, k, k, 3, 3) \
+        .permute(0, 1, 4, 2, 5, 3).reshape(out, IN_CHANNELS, 3 * k, 3 * k)
+    conv = nn.Conv2d(IN_CHANNELS, out, 3 * k, stride=2 * k, padding=k)
+    conv.weight.data.copy_(weight)  # folded row 2i + a - 1 is image rows 4i - 2 + 2a + dy
+    conv.bias.data.copy_(first.bias.detach())
+    fast.stem[0][0] = conv
+    fast.unfolded = True
+    return fast
 
 
 # --- the network's input -------------------------------------------------------------------
@@ -241,14 +269,32 @@ def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int
     return Segmentation(full.astype(np.int32), count)
 
 
+def native_bf16() -> bool:
+    """Whether this CPU does bfloat16 arithmetic natively (AMX or AVX512-BF16). There the
+    segmenter trains, and runs, in bfloat16 autocast on channels-last tensors: a training
+    step 2.5 times as fast as in float32 (47 against 123 ms for 16 crops, 2 threads), a
+    640 x 480 look with its mirror 13 against 31 ms (one thread). Elsewhere it uses float32,
+    which gives other weights from the same seed."""
+    cpu = torch.cpu
+    return any(bool(getattr(cpu, probe, lambda: False)())
+               for probe in ("_is_amx_tile_supported", "_is_avx512_bf16_supported"))
+
+
 class Segmenter:
     """A trained SegNet in eval mode. With ``mirror`` (the default) it also looks at the
     image mirrored left to right and averages the two answers' logits (test-time
     augmentation: on the validation renders F1 0.876 -> 0.886 with depth, 0.833 -> 0.850
-    without, for about 18 ms a frame)."""
+    without). With ``bf16`` (the default where ``native_bf16()``) the network runs in
+    bfloat16 autocast, as it was trained: on the 120 validation renders the core map moves
+    by at most 0.02 and F1 is the same to 0.001."""
 
-    def __init__(self, net: SegNet, meta: dict | None = None, mirror: bool = True):
+    def __init__(self, net: SegNet, meta: dict | None = None, mirror: bool = True,
+                 bf16: bool | None = None):
         self.net, self.meta, self.mirror = net.eval(), dict(meta or {}), mirror
+        self.bf16 = native_bf16() if bf16 is None else bf16
+        self.fast = for_inference(self.net)
+        if self.bf16:
+            self.fast = self.fast.to(memory_format=torch.channels_last)
 
     @torch.no_grad()
     def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> tuple[np.ndarray, ...]:
@@ -256,12 +302,15 @@ class Segmenter:
         resolution (bilinear), for the image's area that is a multiple of 16 pixels. One
         image runs on one thread (faster than two on a shared machine)."""
         x = torch.from_numpy(net_input(rgb, height))[None]
+        layout = torch.channels_last if self.bf16 else torch.contiguous_format
         threads = torch.get_num_threads()
         torch.set_num_threads(1)
         try:
-            logits = self.net(x)
-            if self.mirror:  # one pass each: faster here than a batch of two
-                logits = (logits + self.net(x.flip(3)).flip(3)) / 2
+            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=self.bf16):
+                logits = self.fast(x.contiguous(memory_format=layout)).float()
+                if self.mirror:  # one pass each: faster here than a batch of two
+                    mirrored = x.flip(3).contiguous(memory_format=layout)
+                    logits = (logits + self.fast(mirrored).float().flip(3)) / 2
         finally:
             torch.set_num_threads(threads)
         prob = torch.sigmoid(logits)

@@ -18,7 +18,7 @@ import torch
 from torch import nn
 
 from lesample.detector.scenes import SegSet
-from lesample.detector.segment import SCALE_OUT, SegNet, Segmenter
+from lesample.detector.segment import SCALE_OUT, SegNet, Segmenter, native_bf16
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
 THREADS = 2  # fixed, so a seed gives the same weights; the renders are done by then
@@ -79,16 +79,6 @@ def train_segmenter(data: SegSet, cfg, log: Callable[[str], None] = print) -> Se
         return _train(data, cfg, log)
     finally:
         torch.set_num_threads(threads)
-
-
-def native_bf16() -> bool:
-    """Whether this CPU does bfloat16 arithmetic natively (AMX or AVX512-BF16): there the
-    segmenter trains in bfloat16 autocast, channels-last, about 2.5 times as fast as in
-    float32 (47 against 123 ms a step of 16 crops, 2 threads); elsewhere in float32, which
-    gives other weights from the same seed."""
-    cpu = torch.cpu
-    return any(bool(getattr(cpu, probe, lambda: False)())
-               for probe in ("_is_amx_tile_supported", "_is_avx512_bf16_supported"))
 
 
 def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
