@@ -227,9 +227,21 @@ def test_segmenter_batches_keep_crops_and_targets_aligned():
     assert segment.SegNet(8)(x[:2]).shape == (2, 2, 12, 12)  # full-resolution in, 1/4 out
 
 
+def test_the_segmenter_folds_the_image_inside_its_first_convolution():
+    """The first layer, a 6 x 6 stride-4 convolution of rearranged weights, is the 3 x 3
+    stride-2 convolution over the image folded 2 x 2 into channels."""
+    from lesample.detector import segment
+
+    torch.manual_seed(0)
+    conv = segment.FoldedConv(5, 8)
+    x = torch.randn(2, 5, 32, 48)
+    plain = torch.nn.functional.conv2d(segment.fold(x), conv.weight, stride=2, padding=1)
+    assert torch.allclose(conv(x), plain, atol=1e-5)
+
+
 def test_the_inference_form_of_the_segmenter_computes_the_same_maps():
-    """Batch norms folded into the convolutions, and fold + first convolution as one 6 x 6
-    stride-4 convolution: the same function as the trained network, in float32."""
+    """Batch norms folded into the convolutions: the same function as the trained network,
+    in float32."""
     from lesample.detector import segment
 
     torch.manual_seed(0)
@@ -241,12 +253,25 @@ def test_the_inference_form_of_the_segmenter_computes_the_same_maps():
     net.eval()
     x = torch.randn(2, 5, 64, 96)
     fast = segment.for_inference(net)
-    assert fast.unfolded and not net.unfolded
     with torch.no_grad():
         slow, quick = net(x), fast(x)
     assert quick.shape == slow.shape == (2, 2, 16, 24)
     assert torch.allclose(quick, slow, atol=1e-4)
     assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in fast.modules())
+
+
+def test_recall_is_reported_by_how_much_of_an_instance_is_seen():
+    from lesample.detector.metrics import Tally
+
+    tally = Tally(("a", "b"))
+    probs = np.array([[0.9, 0.1], [0.2, 0.8]])
+    # four true instances of 150, 150, 800 and 5000 pixels; found: the 800 and the 5000
+    tally.add(probs, [0, 1, 0, 1], [(0, 2), (1, 3)], [150, 150, 800, 5000])
+    bins = {b["pixels_from"]: b for b in tally.summary()["recall_by_visible_pixels"]}
+    assert (bins[0]["true"], bins[0]["recall"]) == (2, 0.0)
+    assert (bins[500]["true"], bins[500]["recall"]) == (1, 1.0)
+    assert (bins[3000]["true"], bins[3000]["recall"], bins[3000]["pixels_below"]) == (1, 1.0, None)
+    assert bins[200]["true"] == 0 and bins[200]["recall"] is None
 
 
 def test_the_table_plane_is_fitted_from_depth_alone():

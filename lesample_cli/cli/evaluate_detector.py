@@ -84,6 +84,10 @@ def table(s: dict) -> str:
     for name, c in s["per_class"].items():
         lines.append(f"{name:<18}{c['true']:>6}{c['found']:>7}{_f(c['precision']):>11}"
                      f"{_f(c['recall']):>8}")
+    if s.get("recall_by_visible_pixels"):
+        lines.append("recall by visible pixels: " + ", ".join(
+            f"{b['pixels_from']}-{b['pixels_below'] or ''}: {_f(b['recall'])} of {b['true']}"
+            for b in s["recall_by_visible_pixels"]))
     return "\n".join(lines)
 
 

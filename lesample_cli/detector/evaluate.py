@@ -60,7 +60,8 @@ def score_render(detector: ImageDetector, scene: Rendered, tally: Tally, use_dep
     pairs = match(iou)
     classes = detector.catalogue.names
     probs = np.array([d.confidences for d in detections]).reshape(-1, len(classes))
-    tally.add(probs, [classes.index(scene.classes[n]) for n in true_names], pairs)
+    sizes = np.bincount(truth.ravel(), minlength=len(true_names) + 1)[1:]
+    tally.add(probs, [classes.index(scene.classes[n]) for n in true_names], pairs, list(sizes))
     to_true = {detections[fi].id: true_names[ti] for fi, ti in pairs}
     seen = set(true_names)
     for fi, ti in pairs:
@@ -90,7 +91,8 @@ def evaluate_dataset(detector: ImageDetector, items: Iterable[Labelled], **input
         index = {name: k for k, name in enumerate(frame.names, 1)}
         boxes = np.array([_bbox(frame.instances == index[d.id]) for d in detections]).reshape(-1, 4)
         probs = np.array([d.confidences for d in detections]).reshape(-1, len(detector.catalogue.names))
-        tally.add(probs, list(item.labels), match(box_iou(boxes, item.boxes)))
+        areas = np.prod(item.boxes[:, 2:] - item.boxes[:, :2], axis=1) if len(item.boxes) else []
+        tally.add(probs, list(item.labels), match(box_iou(boxes, item.boxes)), list(areas))
     return {**tally.summary(), **_timing(times)}
 
 

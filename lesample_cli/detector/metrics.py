@@ -13,6 +13,7 @@ import numpy as np
 
 BINS = 15
 IOU = 0.5
+SIZE_BINS = (0, 200, 500, 1000, 3000)  # visible pixels of a true instance: recall per bin
 
 
 def ece(confidence: np.ndarray, correct: np.ndarray, bins: int = BINS) -> float:
@@ -87,11 +88,17 @@ class Tally:
     supports_right: int = 0
     supports_total: int = 0
     images: int = 0
+    sizes: list[tuple[int, bool]] = field(default_factory=list)  # (visible pixels, found)
 
-    def add(self, probs: np.ndarray, true: list[int], pairs: list[tuple[int, int]]) -> None:
+    def add(self, probs: np.ndarray, true: list[int], pairs: list[tuple[int, int]],
+            sizes: list[int] | None = None) -> None:
+        """One image: the found instances' confidences, the true instances' classes, the
+        matched (found, true) pairs, and the true instances' visible pixels when known."""
         self.images += 1
         matched_f = {f for f, _ in pairs}
         matched_t = {t for _, t in pairs}
+        if sizes is not None:
+            self.sizes += [(int(a), t in matched_t) for t, a in enumerate(sizes)]
         for f, t in pairs:
             self.true_class.append(true[t])
             self.probs.append(probs[f])
@@ -127,7 +134,23 @@ class Tally:
             "supports_checked": self.supports_total,
             "per_class": per_class, "confusion": matrix.tolist(),
             "confusion_axes": list(self.classes) + ["(none)"],
-            "reliability": reliability(conf, correct) if len(y) else []}
+            "reliability": reliability(conf, correct) if len(y) else [],
+            "recall_by_visible_pixels": self.recall_by_size()}
+
+    def recall_by_size(self) -> list[dict]:
+        """Detection recall of the true instances by how many of their pixels are seen."""
+        if not self.sizes:
+            return []
+        area = np.array([a for a, _ in self.sizes])
+        found = np.array([f for _, f in self.sizes])
+        which = np.digitize(area, SIZE_BINS[1:])
+        out = []
+        for b, lo in enumerate(SIZE_BINS):
+            inside = which == b
+            hi = SIZE_BINS[b + 1] if b + 1 < len(SIZE_BINS) else None
+            out.append({"pixels_from": lo, "pixels_below": hi, "true": int(inside.sum()),
+                        "recall": _ratio(int(found[inside].sum()), int(inside.sum()))})
+        return out
 
 
 def _ratio(a: int, b: int) -> float | None:

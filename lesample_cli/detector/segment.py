@@ -44,32 +44,49 @@ PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the
 MIN_PLANE_SHARE = 0.05  # the table holds at least this share of the seen area
 
 
-def _conv(cin: int, cout: int, stride: int = 1) -> nn.Sequential:
-    return nn.Sequential(nn.Conv2d(cin, cout, 3, stride=stride, padding=1, bias=False),
-                         nn.BatchNorm2d(cout), nn.ReLU(inplace=True))
+def _conv(cin: int, cout: int, stride: int = 1, conv: nn.Conv2d | None = None) -> nn.Sequential:
+    conv = conv or nn.Conv2d(cin, cout, 3, stride=stride, padding=1, bias=False)
+    return nn.Sequential(conv, nn.BatchNorm2d(cout), nn.ReLU(inplace=True))
 
 
 def fold(x: torch.Tensor) -> torch.Tensor:
     """(N, C, H, W) -> (N, C * 4, H / 2, W / 2): each 2 x 2 block of pixels into channels, in
-    ``pixel_unshuffle``'s order (channel c * 4 + 2 * row + column), by a reshape (pixel_unshuffle
-    took 4 ms of a frame here)."""
+    ``pixel_unshuffle``'s order (channel c * 4 + 2 * row + column): what ``FoldedConv``'s
+    weights are over."""
     n, c, h, w = x.shape
     return x.reshape(n, c, h // FOLD, FOLD, w // FOLD, FOLD).permute(0, 1, 3, 5, 2, 4) \
         .reshape(n, c * FOLD * FOLD, h // FOLD, w // FOLD)
 
 
+class FoldedConv(nn.Conv2d):
+    """A 3 x 3 stride-2 convolution over ``fold(x)``, computed on ``x`` itself as the equal
+    6 x 6 stride-4 convolution (folded row 2i + a - 1 holds image rows 4i - 2 + 2a + dy), its
+    weights rearranged on the fly: the same parameters and function without the fold's
+    strided copy of the image, which took a quarter of a network pass and more of a training
+    step."""
+
+    def __init__(self, cin: int, cout: int):
+        super().__init__(cin * FOLD ** 2, cout, 3, stride=2, padding=1, bias=False)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        out, k = self.out_channels, FOLD
+        weight = self.weight.reshape(out, -1, k, k, 3, 3).permute(0, 1, 4, 2, 5, 3) \
+            .reshape(out, -1, 3 * k, 3 * k)  # (out, c, 2a + dy, 2b + dx)
+        return nn.functional.conv2d(x, weight, self.bias, stride=2 * k, padding=k)
+
+
 class SegNet(nn.Module):
     """Input (N, 5, H, W), the image at full resolution, H and W multiples of 16; output
-    (N, 2, H/4, W/4) logits: object, core. Each 2 x 2 block of pixels becomes 20 channels
-    (``fold``: a 1-pixel seam between two items is still there, where an average would blur
-    it), then an encoder to 1/16 of the image and a light top-down path back to
-    1/4 (feature-pyramid style: the coarse features upsampled and added to a 1x1
-    projection of the finer ones)."""
+    (N, 2, H/4, W/4) logits: object, core. Each 2 x 2 block of pixels is seen as 20 channels
+    (``FoldedConv``: a 1-pixel seam between two items is still there, where an average would
+    blur it), then an encoder to 1/16 of the image and a light top-down path back to 1/4
+    (feature-pyramid style: the coarse features upsampled and added to a 1x1 projection of
+    the finer ones)."""
 
     def __init__(self, width: int = 12):
         super().__init__()
         w = self.width = width
-        self.stem = nn.Sequential(_conv(IN_CHANNELS * FOLD ** 2, w, 2), _conv(w, w))  # 1/4
+        self.stem = nn.Sequential(_conv(0, w, conv=FoldedConv(IN_CHANNELS, w)), _conv(w, w))  # 1/4
         self.down1 = nn.Sequential(_conv(w, 2 * w, 2), _conv(2 * w, 2 * w))  # 1/8
         self.down2 = nn.Sequential(_conv(2 * w, 4 * w, 2), _conv(4 * w, 4 * w))  # 1/16
         self.top2 = nn.Conv2d(4 * w, 2 * w, 1)
@@ -77,11 +94,10 @@ class SegNet(nn.Module):
         self.top1 = nn.Conv2d(2 * w, w, 1)
         self.fuse0 = _conv(w, w)
         self.head = nn.Conv2d(w, 2, 1)
-        self.unfolded = False  # set by ``for_inference``: the stem takes the image itself
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         up = nn.functional.interpolate
-        s0 = self.stem(x if self.unfolded else fold(x))
+        s0 = self.stem(x)
         s1 = self.down1(s0)
         s2 = self.down2(s1)
         f1 = self.fuse1(s1 + up(self.top2(s2), scale_factor=2, mode="nearest"))
@@ -90,10 +106,8 @@ class SegNet(nn.Module):
 
 
 def for_inference(net: SegNet) -> SegNet:
-    """A copy of a trained ``net`` that computes the same function faster: each batch norm
-    folded into its convolution, and the fold with the first 3 x 3 stride-2 convolution
-    done as one 6 x 6 stride-4 convolution on the image itself (the fold's copy took a
-    quarter of a pass)."""
+    """A copy of a trained ``net`` with each batch norm folded into its convolution: the
+    same function, fewer passes over the activations."""
     from copy import deepcopy
 
     from torch.nn.utils.fusion import fuse_conv_bn_eval
@@ -104,15 +118,6 @@ def for_inference(net: SegNet) -> SegNet:
                 and isinstance(block[1], nn.BatchNorm2d):
             block[0] = fuse_conv_bn_eval(block[0], block[1])
             block[1] = nn.Identity()
-    first = fast.stem[0][0]  # weights (out, c * 4 + 2 * dy + dx, a, b) over folded pixels
-    out, k = first.out_channels, FOLD
-    weight = first.weight.detach().reshape(out, IN_CHANNELS, k, k, 3, 3) \
-        .permute(0, 1, 4, 2, 5, 3).reshape(out, IN_CHANNELS, 3 * k, 3 * k)
-    conv = nn.Conv2d(IN_CHANNELS, out, 3 * k, stride=2 * k, padding=k)
-    conv.weight.data.copy_(weight)  # folded row 2i + a - 1 is image rows 4i - 2 + 2a + dy
-    conv.bias.data.copy_(first.bias.detach())
-    fast.stem[0][0] = conv
-    fast.unfolded = True
     return fast
 
 
@@ -200,13 +205,14 @@ def height_channel(height: np.ndarray) -> np.ndarray:
 
 # --- training targets ----------------------------------------------------------------------
 
-def targets(instances: np.ndarray) -> np.ndarray:
-    """(2, H/4, W/4) float32 targets from a full-resolution instance map: object, core depth."""
+def targets(instances: np.ndarray, scale: int = SCALE_OUT) -> np.ndarray:
+    """(2, H/scale, W/scale) float32 targets from a full-resolution instance map: object, core
+    depth (the network's are at ``SCALE_OUT``)."""
     from scipy import ndimage
 
     h, w = instances.shape
     h, w = h - h % 16, w - w % 16
-    lab = instances[SCALE_OUT // 2:h:SCALE_OUT, SCALE_OUT // 2:w:SCALE_OUT]
+    lab = instances[scale // 2:h:scale, scale // 2:w:scale]
     out = np.zeros((2,) + lab.shape, np.float32)
     out[0] = lab > 0
     # a pixel's distance to the nearest pixel of another label (its own instance's border)
@@ -233,7 +239,8 @@ class Segmentation:
 
 
 def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int],
-                        obj_full: np.ndarray) -> Segmentation:
+                        obj_full: np.ndarray, scale: int = SCALE_OUT,
+                        min_core: int = MIN_CORE) -> Segmentation:
     """Connected cores, each object pixel joined to the nearest core of its own connected
     object region (a region with no core is one instance of its own), at the maps'
     resolution; then carried to ``shape`` and cut by ``obj_full``, the full-resolution
@@ -244,7 +251,7 @@ def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int
     regions, _ = ndimage.label(fg)
     seeds, n = ndimage.label(fg & (core > CORE))
     sizes = np.bincount(seeds.ravel(), minlength=n + 1)
-    seeds[(sizes < MIN_CORE)[seeds]] = 0
+    seeds[(sizes < min_core)[seeds]] = 0
     low = np.zeros(obj.shape, np.int32)
     count = 0
     for r, box in enumerate(ndimage.find_objects(regions), 1):
@@ -263,8 +270,8 @@ def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int
         low[box][mine] = remap[inside[iy, ix]][mine]
         count += len(cores)
     h, w = shape
-    rows = np.minimum(np.arange(h) // SCALE_OUT, low.shape[0] - 1)
-    cols = np.minimum(np.arange(w) // SCALE_OUT, low.shape[1] - 1)
+    rows = np.minimum(np.arange(h) // scale, low.shape[0] - 1)
+    cols = np.minimum(np.arange(w) // scale, low.shape[1] - 1)
     full = low[rows][:, cols] * obj_full
     return Segmentation(full.astype(np.int32), count)
 

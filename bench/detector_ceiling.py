@@ -1,0 +1,84 @@
+"""The segmenter's decoding given perfect maps: how far the instances could go if the network
+were never wrong.
+
+For each held-out scene (the ``test`` stream, as ``bench/detector_accuracy.py``) the object
+and core maps are made from the simulator's true instances (``segment.targets``), at the
+network's output scale (1/4 of the image) and, for comparison, at 1/2 and at full
+resolution, and decoded by the shipped ``segment.instances_from_maps``: connected cores, each
+object pixel to the nearest core of its region. Scored as the detector is (mask IoU 0.5
+against every true instance of at least 46 visible pixels). What this misses no training of
+the network can find: an item seen as two pieces (a can in front of a box) gives two cores;
+a sliver thinner than an output pixel has no core of its own and joins its neighbour.
+
+    python bench/detector_ceiling.py --scenes 400 -o docs/perception/ceiling.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+# (output scale, fewest output pixels of a core): the shipped decoding first; the same
+# 160 image pixels of core at every scale, and a smaller core for the finer scales
+CONFIGS = ((4, 10), (4, 4), (2, 40), (2, 10), (1, 160), (1, 40))
+
+
+def decode_truth(scene, scale: int, min_core: int) -> np.ndarray:
+    from lesample.detector import segment
+    from lesample.detector.model import _drop_small
+
+    inst = scene.frame.instances
+    h, w = inst.shape
+    maps = segment.targets(inst, scale)
+    obj_full = np.zeros((h, w), bool)
+    obj_full[:h - h % 16, :w - w % 16] = inst[:h - h % 16, :w - w % 16] > 0
+    found = segment.instances_from_maps(maps[0], maps[1], (h, w), obj_full, scale, min_core)
+    return _drop_small(found.instances)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenes", type=int, default=400, help="held-out scenes")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the test stream")
+    parser.add_argument("-o", "--output", default=None, help="results JSON file")
+    args = parser.parse_args()
+
+    from lesample.detector.evaluate import _visible_truth
+    from lesample.detector.metrics import Tally, mask_iou, match
+    from lesample.detector.scenes import scenes
+
+    tallies = {c: Tally(("item",)) for c in CONFIGS}
+    tick = time.perf_counter()
+    for scene in scenes("test", args.scenes, args.seed):
+        truth, names = _visible_truth(scene)
+        sizes = list(np.bincount(truth.ravel(), minlength=len(names) + 1)[1:])
+        for config in CONFIGS:
+            found = decode_truth(scene, *config)
+            n = int(found.max())
+            pairs = match(mask_iou(found, truth, n, len(names)))
+            tallies[config].add(np.ones((n, 1)), [0] * len(names), pairs, sizes)
+    results = {"scenes": args.scenes, "seed": args.seed, "configs": []}
+    for (scale, min_core), tally in tallies.items():
+        s = tally.summary()
+        row = {"output_scale": scale, "min_core_output_pixels": min_core,
+               "shipped": (scale, min_core) == CONFIGS[0],
+               **{k: s[k] for k in ("true_instances", "found_instances", "detection_precision",
+                                    "detection_recall", "detection_f1")},
+               "recall_by_visible_pixels": s["recall_by_visible_pixels"]}
+        results["configs"].append(row)
+        small = ", ".join(f"{b['pixels_from']}+: {b['recall']}" for b in s["recall_by_visible_pixels"])
+        print(f"1/{scale}, core >= {min_core}: precision {row['detection_precision']}, recall "
+              f"{row['detection_recall']}, F1 {row['detection_f1']}  (recall by pixels {small})",
+              flush=True)
+    results["wall_seconds"] = round(time.perf_counter() - tick, 1)
+    if args.output:
+        Path(args.output).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.output).write_text(json.dumps(results, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
