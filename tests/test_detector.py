@@ -195,8 +195,9 @@ def test_core_targets_split_touching_instances():
     truth = np.zeros((64, 96), np.int32)
     truth[16:48, 8:48], truth[16:48, 48:88] = 1, 2  # two boxes side by side, touching
     obj, core = segment.targets(truth)
-    assert obj.shape == (16, 24) and core.max() == pytest.approx(1.0)
-    assert core[:, 11:13].max() < segment.CORE  # the seam between them is no core
+    k = segment.SCALE_OUT
+    assert obj.shape == (64 // k, 96 // k) and core.max() == pytest.approx(1.0)
+    assert core[:, 44 // k:52 // k].max() < segment.CORE  # the seam between them is no core
     found = segment.instances_from_maps(obj, core, truth.shape, truth > 0)
     assert found.count == 2
     for k in (1, 2):
@@ -221,10 +222,12 @@ def test_segmenter_batches_keep_crops_and_targets_aligned():
     cfg = SimpleNamespace(seg_batch=16, seg_crop=48)
     gen = torch.Generator().manual_seed(0)
     x, y = train_seg._batch(data, cfg, gen, train_seg.noise_bank(cfg, gen))
-    assert x.shape == (16, 5, 48, 48) and y.shape == (16, 2, 12, 12)
-    bright = x[:, 0].reshape(16, 12, 4, 12, 4).mean(dim=(2, 4)) > 0
+    k = segment.SCALE_OUT
+    out = 48 // k
+    assert x.shape == (16, 5, 48, 48) and y.shape == (16, 2, out, out)
+    bright = x[:, 0].reshape(16, out, k, out, k).mean(dim=(2, 4)) > 0
     assert torch.equal(bright, y[:, 0] > 0.5)
-    assert segment.SegNet(8)(x[:2]).shape == (2, 2, 12, 12)  # full-resolution in, 1/4 out
+    assert segment.SegNet(8)(x[:2]).shape == (2, 2, out, out)  # full resolution in, 1/k out
 
 
 def test_the_segmenter_folds_the_image_inside_its_first_convolution():
@@ -255,7 +258,8 @@ def test_the_inference_form_of_the_segmenter_computes_the_same_maps():
     fast = segment.for_inference(net)
     with torch.no_grad():
         slow, quick = net(x), fast(x)
-    assert quick.shape == slow.shape == (2, 2, 16, 24)
+    k = segment.SCALE_OUT
+    assert quick.shape == slow.shape == (2, 2, 64 // k, 96 // k)
     assert torch.allclose(quick, slow, atol=1e-4)
     assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in fast.modules())
 

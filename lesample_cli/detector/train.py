@@ -38,7 +38,7 @@ class TrainConfig:
     lr: float = 3e-3
     workers: int = 2
     seg_scenes: int = 1500  # the first of the training scenes also train the segmenter
-    seg_steps: int = 9000
+    seg_steps: int = 12000
     seg_width: int = 16  # the segmenter's channels at its finest level
     seg_batch: int = 16
     seg_crop: int = 224  # the segmenter trains on square crops of the image, pixels
