@@ -173,6 +173,58 @@ def test_a_support_no_detection_names_goes_to_the_table():
     assert fixed[3].slot == 1
 
 
+def test_a_failure_the_belief_cannot_explain_makes_the_robot_look_around(catalogue):
+    """The pudding box on the big can shows only from a stance aside: the robot, which never
+    saw it, tries to pick the can, fails ("o2 rests on o1"), and looks from its lookouts
+    before replanning; the box joins the belief and everything is packed. A world without
+    lookouts fails the same way twice and stops."""
+    import numpy as np
+
+    from lesample.loop.episode import Episode, PerceptionSettings
+    from lesample.loop.planning import TaskPlanner
+    from lesample.methods import MethodContext, method
+    from lesample.sim.stance import HOME, Stance
+    from lesample.sim.symbolic import SymbolicWorld
+    from lesample.sim.synthetic import SyntheticDetector
+
+    scene = load_scene("s1")
+    assert scene.graph.support["o2"] == "o1"
+    aside = Stance(0.0, -0.2, 0.0)
+
+    class StandingWorld(SymbolicWorld):
+        stance = HOME
+
+    class LookingWorld(StandingWorld):
+        def lookouts(self):
+            return [HOME, aside, Stance(0.0, 0.2, 0.0)]
+
+        def walk_to(self, where):
+            self.stance = where
+            return 2.0
+
+    class Hidden(SyntheticDetector):
+        def detect(self, world):
+            return [d for d in super().detect(world) if d.id != "o2" or world.stance == aside]
+
+    def run(world):
+        planner = TaskPlanner(catalogue=catalogue)
+        decide = method("ffreplan")(MethodContext(planner, catalogue, np.random.default_rng(0)))
+        episode = Episode(world, Hidden(catalogue), decide, catalogue,
+                          PerceptionSettings(0.1, "smooth", 0, 4))
+        return episode.run(lambda: planner.calls)
+
+    standing = run(StandingWorld(scene))
+    assert not standing.success
+    assert standing.stop_reason == \
+        "stuck: the same action failed the same way twice ((pick o1): o2 rests on o1)"
+    result = run(LookingWorld(scene))
+    assert result.success and result.items_packed == 8
+    steps = result.trace
+    failed = next(k for k, s in enumerate(steps) if s.get("failure") == "o2 rests on o1")
+    looks = [s for s in steps[failed + 1:] if "look" in s]
+    assert looks and looks[0]["found"] == ["o2"] and looks[0]["look"] == [0.0, -0.2, 0.0]
+
+
 def test_last_looks_find_what_the_robot_walked_away_from(catalogue):
     """A camera that moves with the robot may never see an object again once the robot has
     walked away. When the goal holds in the belief, the robot looks from each of the world's

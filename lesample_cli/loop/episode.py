@@ -131,6 +131,7 @@ class Episode:
         self._last_failure = ""
         self._failed: set[tuple[str, str, str]] = set()  # (action, failure, world's graph)
         self._repeated = False
+        self._unexplained = False  # the last action failed and the belief did not change
         self.emit: Event = on_event or (lambda kind, data: None)
         self.result = EpisodeResult()
         self._looks = 0
@@ -193,7 +194,7 @@ class Episode:
         self.emit("belief", {"belief": belief})
         while True:
             if goal_reached(belief.graph):
-                again = self._last_looks(belief)
+                again = self._look_around(belief)
                 if again is None:
                     r.stop_reason = "goal reached in the belief"
                     break
@@ -214,7 +215,14 @@ class Episode:
                             "actions": [str(a) for a in decision.actions]})
             self.emit("plan", {"decision": decision, "belief": belief})
             belief = self._act(belief, decision)
+            known = set(belief.ids())
             belief = self.perceive(belief)
+            if self._unexplained and set(belief.ids()) == known:
+                # nothing the robot knows says why the action failed (an object it never saw
+                # rests on the one it tried to pick): look from elsewhere before replanning
+                again = self._look_around(belief)
+                if again is not None:
+                    belief, self._repeated = again, False  # it knows more: it may not repeat
             r.items_total = max(r.items_total, len(belief.objects))
         self.deadline.set(None)
         r.plan_calls = planner_calls()
@@ -230,12 +238,13 @@ class Episode:
         self.emit("done", {"result": r, "belief": belief})
         return r
 
-    def _last_looks(self, belief: Belief) -> Belief | None:
-        """The goal holds in the belief. A robot whose camera moves with it may have walked
-        away from an object it saw only from elsewhere, or that only now shows: where the
-        world offers ``lookouts`` (and ``walk_to`` and ``stance``), the robot walks to each
-        in turn, but the one it stands at (its last look was from there), and looks. The
-        belief with the objects the first fruitful look adds, or None when none adds any."""
+    def _look_around(self, belief: Belief) -> Belief | None:
+        """The goal holds in the belief, or an action failed that the belief cannot explain.
+        A robot whose camera moves with it may have walked away from an object it saw only
+        from elsewhere, or that only now shows: where the world offers ``lookouts`` (and
+        ``walk_to`` and ``stance``), the robot walks to each in turn, but the one it stands
+        at (its last look was from there), and looks. The belief with the objects the first
+        fruitful look adds, or None when none adds any."""
         if not all(hasattr(self.world, a) for a in ("lookouts", "walk_to", "stance")):
             return None
         here = self.world.stance
@@ -281,8 +290,10 @@ class Episode:
         """Execute the decision's actions until Validate fails, an action fails, the method's
         commitment runs out, or time does."""
         r = self.result
+        self._unexplained = False
         for k, action in enumerate(decision.actions):
             obs = self.world.execute(action)
+            before = belief.graph
             belief = self._observe(belief, obs)
             seen = {k: v for k, v in obs.to_dict().items() if k != "compute_time"}
             step = {"action": str(action), "success": obs.success, "plan": len(r.plans) - 1,
@@ -291,6 +302,7 @@ class Episode:
                                  "motion": round(obs.compute_time, 4)})
             self._failures_in_row = 0 if obs.success else self._failures_in_row + 1
             if not obs.success:
+                self._unexplained = belief.graph == before
                 self._last_failure = f"{action}: {obs.failure}"
                 key = (str(action), str(obs.failure), repr(obs.graph))
                 self._repeated = key in self._failed  # nothing changed: it would fail again
