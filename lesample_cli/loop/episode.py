@@ -131,7 +131,7 @@ class Episode:
         self._last_failure = ""
         self._failed: set[tuple[str, str, str]] = set()  # (action, failure, world's graph)
         self._repeated = False
-        self._unexplained = False  # the last action failed and the belief did not change
+        self._unexplained = False  # the last action, a pick, failed on an object held clear
         self.emit: Event = on_event or (lambda kind, data: None)
         self.result = EpisodeResult()
         self._looks = 0
@@ -218,8 +218,8 @@ class Episode:
             known = set(belief.ids())
             belief = self.perceive(belief)
             if self._unexplained and set(belief.ids()) == known:
-                # nothing the robot knows says why the action failed (an object it never saw
-                # rests on the one it tried to pick): look from elsewhere before replanning
+                # nothing the robot knows says why the pick failed: look from elsewhere
+                # before replanning
                 again = self._look_around(belief)
                 if again is not None:
                     belief, self._repeated = again, False  # it knows more: it may not repeat
@@ -293,7 +293,6 @@ class Episode:
         self._unexplained = False
         for k, action in enumerate(decision.actions):
             obs = self.world.execute(action)
-            before = belief.graph
             belief = self._observe(belief, obs)
             seen = {k: v for k, v in obs.to_dict().items() if k != "compute_time"}
             step = {"action": str(action), "success": obs.success, "plan": len(r.plans) - 1,
@@ -302,7 +301,9 @@ class Episode:
                                  "motion": round(obs.compute_time, 4)})
             self._failures_in_row = 0 if obs.success else self._failures_in_row + 1
             if not obs.success:
-                self._unexplained = belief.graph == before
+                # a pick that failed although the belief, observation included, holds the
+                # object clear: something it never saw may rest on it
+                self._unexplained = action.is_pick and belief.graph.is_clear(action.obj)
                 self._last_failure = f"{action}: {obs.failure}"
                 key = (str(action), str(obs.failure), repr(obs.graph))
                 self._repeated = key in self._failed  # nothing changed: it would fail again
