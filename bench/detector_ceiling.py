@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-# (output scale, fewest output pixels of a core): the shipped decoding first; the same
-# 160 image pixels of core at every scale, and a smaller core for the finer scales
+# (output scale, fewest output pixels of a core): the shipped decoding (1/4, 10) first; the
+# same 160 image pixels of core at every scale, and a smaller core for the finer scales
 CONFIGS = ((4, 10), (4, 4), (2, 40), (2, 10), (1, 160), (1, 40))
 
 
@@ -47,9 +47,12 @@ def main() -> None:
     parser.add_argument("-o", "--output", default=None, help="results JSON file")
     args = parser.parse_args()
 
+    from lesample.detector import segment
     from lesample.detector.evaluate import _visible_truth
     from lesample.detector.metrics import Tally, mask_iou, match
     from lesample.detector.scenes import scenes
+
+    shipped = (segment.SCALE_OUT, segment.MIN_CORE)
 
     tallies = {c: Tally(("item",)) for c in CONFIGS}
     tick = time.perf_counter()
@@ -65,7 +68,7 @@ def main() -> None:
     for (scale, min_core), tally in tallies.items():
         s = tally.summary()
         row = {"output_scale": scale, "min_core_output_pixels": min_core,
-               "shipped": (scale, min_core) == CONFIGS[0],
+               "shipped": (scale, min_core) == shipped,
                **{k: s[k] for k in ("true_instances", "found_instances", "detection_precision",
                                     "detection_recall", "detection_f1")},
                "recall_by_visible_pixels": s["recall_by_visible_pixels"]}

@@ -205,6 +205,23 @@ def test_core_targets_split_touching_instances():
         assert labels.argmax() > 0 and labels.max() > 0.9 * (truth == k).sum()
 
 
+def test_an_item_seen_in_two_pieces_decodes_to_two_instances_even_from_perfect_maps():
+    """What bench/detector_ceiling.py measures: the core rule cannot join the pieces of one
+    item that something in front cuts apart, however right the maps are."""
+    from lesample.detector import segment
+
+    truth = np.zeros((64, 128), np.int32)
+    truth[16:48, 8:120] = 1  # a long box ...
+    truth[8:56, 56:72] = 2  # ... with a can standing in front of its middle
+    obj, core = segment.targets(truth)
+    found = segment.instances_from_maps(obj, core, truth.shape, truth > 0, min_core=4)
+    assert found.count == 3  # the can, and the box twice
+    can = np.bincount(found.instances[truth == 2]).argmax()
+    box = np.bincount(found.instances[truth == 1], minlength=4)
+    pieces = [k for k in range(1, 4) if k != can and box[k] > 0.4 * (truth == 1).sum()]
+    assert len(pieces) == 2
+
+
 def test_segmenter_batches_keep_crops_and_targets_aligned():
     """A crop, its mirror and its noise keep each output pixel over its own 4 x 4 pixels."""
     from types import SimpleNamespace
