@@ -173,16 +173,44 @@ def test_a_support_no_detection_names_goes_to_the_table():
     assert fixed[3].slot == 1
 
 
-def test_a_failure_the_belief_cannot_explain_makes_the_robot_look_around(catalogue):
-    """The pudding box on the big can shows only from a stance aside: the robot, which never
-    saw it, tries to pick the can, fails ("o2 rests on o1"), and looks from its lookouts
-    before replanning; the box joins the belief and everything is packed. A world without
-    lookouts fails the same way twice and stops."""
+def _with_lookouts(world_class):
+    """``world_class`` with the physical world's lookouts (home, 0.2 m to either side); each
+    walk to one takes 2 s and is recorded in ``walks``."""
+    from lesample.sim.stance import HOME, Stance
+
+    class Looking(world_class):
+        walks: list = []
+
+        def lookouts(self):
+            return [HOME, Stance(0.0, -0.2, 0.0), Stance(0.0, 0.2, 0.0)]
+
+        def walk_to(self, where):
+            self.stance = where
+            self.walks.append(where)
+            return 2.0
+
+    return Looking
+
+
+def _run_episode(world, detector, catalogue, name: str):
+    """One episode of method ``name`` on ``world``, seen through ``detector``, at H 0.1."""
     import numpy as np
 
     from lesample.loop.episode import Episode, PerceptionSettings
     from lesample.loop.planning import TaskPlanner
     from lesample.methods import MethodContext, method
+
+    planner = TaskPlanner(catalogue=catalogue)
+    decide = method(name)(MethodContext(planner, catalogue, np.random.default_rng(0)))
+    episode = Episode(world, detector, decide, catalogue, PerceptionSettings(0.1, "smooth", 0, 4))
+    return episode.run(lambda: planner.calls)
+
+
+def test_a_failure_the_belief_cannot_explain_makes_the_robot_look_around(catalogue):
+    """The pudding box on the big can shows only from a stance aside: the robot, which never
+    saw it, tries to pick the can, fails ("o2 rests on o1"), and looks from its lookouts
+    before replanning; the box joins the belief and everything is packed. A world without
+    lookouts fails the same way twice and stops."""
     from lesample.sim.stance import HOME, Stance
     from lesample.sim.symbolic import SymbolicWorld
     from lesample.sim.synthetic import SyntheticDetector
@@ -194,30 +222,16 @@ def test_a_failure_the_belief_cannot_explain_makes_the_robot_look_around(catalog
     class StandingWorld(SymbolicWorld):
         stance = HOME
 
-    class LookingWorld(StandingWorld):
-        def lookouts(self):
-            return [HOME, aside, Stance(0.0, 0.2, 0.0)]
-
-        def walk_to(self, where):
-            self.stance = where
-            return 2.0
-
     class Hidden(SyntheticDetector):
         def detect(self, world):
             return [d for d in super().detect(world) if d.id != "o2" or world.stance == aside]
 
-    def run(world):
-        planner = TaskPlanner(catalogue=catalogue)
-        decide = method("ffreplan")(MethodContext(planner, catalogue, np.random.default_rng(0)))
-        episode = Episode(world, Hidden(catalogue), decide, catalogue,
-                          PerceptionSettings(0.1, "smooth", 0, 4))
-        return episode.run(lambda: planner.calls)
-
-    standing = run(StandingWorld(scene))
+    standing = _run_episode(StandingWorld(scene), Hidden(catalogue), catalogue, "ffreplan")
     assert not standing.success
     assert standing.stop_reason == \
         "stuck: the same action failed the same way twice ((pick o1): o2 rests on o1)"
-    result = run(LookingWorld(scene))
+    result = _run_episode(_with_lookouts(StandingWorld)(scene), Hidden(catalogue), catalogue,
+                          "ffreplan")
     assert result.success and result.items_packed == 8
     steps = result.trace
     failed = next(k for k, s in enumerate(steps) if s.get("failure") == "o2 rests on o1")
@@ -230,11 +244,6 @@ def test_last_looks_find_what_the_robot_walked_away_from(catalogue):
     walked away. When the goal holds in the belief, the robot looks from each of the world's
     lookouts: the object seen only from home joins the belief and is packed; a world without
     lookouts ends with it on the table."""
-    import numpy as np
-
-    from lesample.loop.episode import Episode, PerceptionSettings
-    from lesample.loop.planning import TaskPlanner
-    from lesample.methods import MethodContext, method
     from lesample.sim.stance import HOME, Stance
     from lesample.sim.symbolic import SymbolicWorld
     from lesample.sim.synthetic import SyntheticDetector
@@ -253,17 +262,6 @@ def test_last_looks_find_what_the_robot_walked_away_from(catalogue):
             self.stance = away
             return super().execute(action)
 
-    class LookingWorld(WalkingWorld):
-        walks: list = []
-
-        def lookouts(self):
-            return [HOME, Stance(0.0, -0.2, 0.0), Stance(0.0, 0.2, 0.0)]
-
-        def walk_to(self, where):
-            self.stance = where
-            self.walks.append(where)
-            return 2.0
-
     class Occluded(SyntheticDetector):
         """``hidden`` shows only from home, once ``first`` (in front of it) has been moved."""
 
@@ -271,17 +269,10 @@ def test_last_looks_find_what_the_robot_walked_away_from(catalogue):
             seen = world.stance == HOME and world.scene().graph.support[first] != "table"
             return [d for d in super().detect(world) if seen or d.id != hidden]
 
-    def run(world):
-        planner = TaskPlanner(catalogue=catalogue)
-        decide = method("lesample")(MethodContext(planner, catalogue, np.random.default_rng(0)))
-        episode = Episode(world, Occluded(catalogue), decide, catalogue,
-                          PerceptionSettings(0.1, "smooth", 0, 4))
-        return episode.run(lambda: planner.calls)
-
-    walking = run(WalkingWorld(scene))
+    walking = _run_episode(WalkingWorld(scene), Occluded(catalogue), catalogue, "lesample")
     assert not walking.success and walking.stop_reason.endswith(f"{hidden} is not packed")
-    world = LookingWorld(scene)
-    result = run(world)
+    world = _with_lookouts(WalkingWorld)(scene)
+    result = _run_episode(world, Occluded(catalogue), catalogue, "lesample")
     assert result.success and result.stop_reason == "goal reached in the belief"
     looks = [s for s in result.trace if "look" in s]
     # home shows it; after it is packed, no lookout shows anything new and the episode ends

@@ -44,9 +44,12 @@ PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the
 MIN_PLANE_SHARE = 0.05  # the table holds at least this share of the seen area
 
 
-def _conv(cin: int, cout: int, stride: int = 1, conv: nn.Conv2d | None = None) -> nn.Sequential:
-    conv = conv or nn.Conv2d(cin, cout, 3, stride=stride, padding=1, bias=False)
-    return nn.Sequential(conv, nn.BatchNorm2d(cout), nn.ReLU(inplace=True))
+def _conv(cin: int, cout: int, stride: int = 1) -> nn.Sequential:
+    return _bn_relu(nn.Conv2d(cin, cout, 3, stride=stride, padding=1, bias=False))
+
+
+def _bn_relu(conv: nn.Conv2d) -> nn.Sequential:
+    return nn.Sequential(conv, nn.BatchNorm2d(conv.out_channels), nn.ReLU(inplace=True))
 
 
 def fold(x: torch.Tensor) -> torch.Tensor:
@@ -86,7 +89,7 @@ class SegNet(nn.Module):
     def __init__(self, width: int = 12):
         super().__init__()
         w = self.width = width
-        self.stem = nn.Sequential(_conv(0, w, conv=FoldedConv(IN_CHANNELS, w)), _conv(w, w))  # 1/4
+        self.stem = nn.Sequential(_bn_relu(FoldedConv(IN_CHANNELS, w)), _conv(w, w))  # 1/4
         self.down1 = nn.Sequential(_conv(w, 2 * w, 2), _conv(2 * w, 2 * w))  # 1/8
         self.down2 = nn.Sequential(_conv(2 * w, 4 * w, 2), _conv(4 * w, 4 * w))  # 1/16
         self.top2 = nn.Conv2d(4 * w, 2 * w, 1)
@@ -278,10 +281,9 @@ def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int
 
 def native_bf16() -> bool:
     """Whether this CPU does bfloat16 arithmetic natively (AMX or AVX512-BF16). There the
-    segmenter trains, and runs, in bfloat16 autocast on channels-last tensors: a training
-    step 2.5 times as fast as in float32 (47 against 123 ms for 16 crops, 2 threads), a
-    640 x 480 look with its mirror 13 against 31 ms (one thread). Elsewhere it uses float32,
-    which gives other weights from the same seed."""
+    segmenter trains, and runs, in bfloat16 autocast on channels-last tensors (a training
+    step of 16 crops about 39 against 50 ms in float32 here, 2 threads). Elsewhere it uses
+    float32, which gives other weights from the same seed."""
     cpu = torch.cpu
     return any(bool(getattr(cpu, probe, lambda: False)())
                for probe in ("_is_amx_tile_supported", "_is_avx512_bf16_supported"))
