@@ -48,6 +48,11 @@ def main() -> None:
     args = parser.parse_args()
 
     from lesample.detector import segment
+    from lesample.fileio import check_output, write_text
+
+    if args.output:
+        Path(args.output).parent.mkdir(parents=True, exist_ok=True)
+        check_output(args.output)  # before the work, not after
     from lesample.detector.evaluate import _visible_truth
     from lesample.detector.metrics import Tally, mask_iou, match
     from lesample.detector.scenes import scenes
@@ -79,9 +84,10 @@ def main() -> None:
               flush=True)
     results["wall_seconds"] = round(time.perf_counter() - tick, 1)
     if args.output:
-        Path(args.output).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.output).write_text(json.dumps(results, indent=2) + "\n")
+        write_text(args.output, json.dumps(results, indent=2) + "\n")
 
 
 if __name__ == "__main__":
-    main()
+    from lesample.cli import script
+
+    script(main)

@@ -353,4 +353,6 @@ def log(text: str) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    from lesample.cli import script
+
+    script(main)

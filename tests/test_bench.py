@@ -86,3 +86,19 @@ def test_ray_backend_runs_two_episodes_locally():
     records = list(run_ray(protocol, protocol.episodes(), "local", workers=2))
     assert sorted(r["key"] for r in records) == sorted(s.key for s in protocol.episodes())
     assert all(r["result"]["success"] for r in records)
+
+
+@pytest.mark.parametrize("script, output", [("physical_20.py", "dir"), ("detector_ceiling.py", "dir"),
+                                            ("scale.py", "file")])
+def test_a_benchmark_script_given_a_bad_output_says_so_in_one_line(tmp_path, script, output):
+    """The benchmarks run as the CLI does: a folder where a file goes (or the other way
+    round) is one line and exit 30, before any work and without a traceback."""
+    target = tmp_path / "out"
+    target.mkdir() if output == "dir" else target.write_text("")
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    done = subprocess.run([sys.executable, os.path.join(root, "bench", script), "-o", str(target)],
+                          capture_output=True, text=True, timeout=120)
+    last = done.stderr.strip().splitlines()[-1]
+    assert done.returncode == 30, done.stderr
+    assert last.startswith("lesample: error: ") and str(target) in last
+    assert "Traceback" not in done.stderr

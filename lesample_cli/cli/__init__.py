@@ -11,6 +11,8 @@ from __future__ import annotations
 import importlib
 import os
 import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import NoReturn
 
 import click
@@ -91,26 +93,48 @@ class LazyGroup(click.Group):
         sys.exit(code if isinstance(code, int) else 0)
 
     def invoke(self, ctx: click.Context):
-        from lesample.fd_wrapper.process import Terminated, raise_on_termination
-
-        raise_on_termination()
-        try:
+        with errors_as_exit():
             return super().invoke(ctx)
-        except LesampleError as err:
-            fail(str(err), err.exit_code, err.kind)
-        except Terminated as err:
-            fail(f"interrupted ({err})", INTERRUPTED)
-        except KeyboardInterrupt:
-            fail("interrupted", INTERRUPTED)
-        except BrokenPipeError:
-            sys.exit(0)
-        except (click.exceptions.Exit, click.ClickException, click.Abort):
+
+
+@contextmanager
+def errors_as_exit() -> Iterator[None]:
+    """Inside: a user's error is its one line and exit code, a signal exit 130, and anything
+    else (a bug) one line and exit 1, unless LESAMPLE_DEBUG asks for the traceback."""
+    from lesample.errors import FILE_ERROR
+    from lesample.fd_wrapper.process import Terminated, raise_on_termination
+
+    raise_on_termination()
+    try:
+        yield
+    except LesampleError as err:
+        fail(str(err), err.exit_code, err.kind)
+    except Terminated as err:
+        fail(f"interrupted ({err})", INTERRUPTED)
+    except KeyboardInterrupt:
+        fail("interrupted", INTERRUPTED)
+    except BrokenPipeError:
+        sys.exit(0)
+    except (click.exceptions.Exit, click.ClickException, click.Abort):
+        raise
+    except OSError as err:  # a path the user named that cannot be read or written
+        if os.environ.get("LESAMPLE_DEBUG"):
             raise
-        except Exception as err:  # a bug: one line unless asked for the traceback
-            if os.environ.get("LESAMPLE_DEBUG"):
-                raise
-            fail(f"internal error: {type(err).__name__}: {err} (LESAMPLE_DEBUG=1 shows the "
-                 "traceback; please report it)", INTERNAL_ERROR)
+        where = f"{err.filename}: " if err.filename else ""
+        fail(f"{where}{err.strerror or err}", FILE_ERROR)
+    except Exception as err:  # a bug: one line unless asked for the traceback
+        if os.environ.get("LESAMPLE_DEBUG"):
+            raise
+        fail(f"internal error: {type(err).__name__}: {err} (LESAMPLE_DEBUG=1 shows the "
+             "traceback; please report it)", INTERNAL_ERROR)
+
+
+def script(entry: Callable[[], object]) -> NoReturn:
+    """Run a benchmark script's ``main`` as the CLI runs a subcommand: its errors are one
+    line and an exit code (see ``errors_as_exit``), never a traceback."""
+    with errors_as_exit():
+        code = entry()
+    sys.exit(code if isinstance(code, int) else 0)
 
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
