@@ -22,6 +22,7 @@ import shutil
 import sys
 import tempfile
 import time
+from collections.abc import Collection
 from dataclasses import replace
 from functools import cache
 from pathlib import Path
@@ -77,8 +78,10 @@ def translate(domain: Path, problem: Path) -> str:
 def plan_inprocess(domain: str | os.PathLike, problem: str | os.PathLike, *,
                    search: str | None = None, alias: str | None = None,
                    time_limit: float | None = None, memory_limit_mb: int | None = None,
-                   driver: str | None = None) -> PlanResult:
-    """``fd_wrapper.plan`` with the translator in this process (see the module docstring)."""
+                   driver: str | None = None, without: Collection[str] = ()) -> PlanResult:
+    """``fd_wrapper.plan`` with the translator in this process (see the module docstring);
+    the ground actions named in ``without`` (``pack-heavy o6 slot9``) are left out of the
+    task. Through the driver (``alias``, ``driver``, a memory limit) nothing is left out."""
     if alias or driver or os.environ.get(ENV_DRIVER) or memory_limit_mb:
         return plan(domain, problem, search=search, alias=alias, time_limit=time_limit,
                     memory_limit_mb=memory_limit_mb, driver=driver)
@@ -87,10 +90,31 @@ def plan_inprocess(domain: str | os.PathLike, problem: str | os.PathLike, *,
         if not path.is_file():
             raise PDDLError("no such PDDL file", source=str(path))
     start = time.perf_counter()
-    sas = translate(domain, problem)
+    sas = without_operators(translate(domain, problem), without)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.01)
     result = search_sas(sas, search=search, time_limit=left, source=str(problem))
     return replace(result, wall=time.perf_counter() - start)
+
+
+def without_operators(sas: str, names: Collection[str]) -> str:
+    """The SAS+ task ``sas`` without the operators named ``names`` (as the task names them,
+    case aside: ``pack-heavy o6 slot9``), its operator count mended."""
+    drop = {" ".join(n.strip("() ").lower().split()) for n in names}
+    if not drop:
+        return sas
+    lines = sas.split("\n")
+    try:
+        first = lines.index("begin_operator")
+    except ValueError:
+        return sas
+    kept, k = [], first  # the line before the first operator is their count
+    while k < len(lines) and lines[k] == "begin_operator":
+        end = lines.index("end_operator", k)
+        if lines[k + 1].strip().lower() not in drop:
+            kept.append(lines[k:end + 1])
+        k = end + 1
+    body = [line for op in kept for line in op]
+    return "\n".join(lines[:first - 1] + [str(len(kept))] + body + lines[k:])
 
 
 def search_sas(sas: str, *, search: str | None = None, time_limit: float | None = None,

@@ -127,10 +127,11 @@ class PybulletWorld:
         if why is not None:
             return Observation(str(action), False, failure=why, graph=self.graph)
         obj = action.obj
+        refused: tuple[str, ...] = ()
         if action.is_pick:
             outcome, done = self.hands.pick(obj), action
         else:
-            outcome, done = self._place(action)
+            outcome, done, refused = self._place(action)
         self.graph = derive_graph(self.stage, self.held)
         failure = outcome.failure
         expected = self._expected(done)
@@ -140,25 +141,29 @@ class PybulletWorld:
         seen = self.identify(obj, self.classes[obj]) if action.is_pick and failure is None else None
         return Observation(str(action), failure is None, picked_class=seen, failure=failure,
                            robot_time=outcome.robot_time, compute_time=outcome.compute_time,
-                           graph=self.graph)
+                           graph=self.graph, refused=refused)
 
     def _place(self, action: Action):
         """Place as ``action`` says, or, where no pose of its destination can be reached
         without collision from any stance, at up to ALTERNATIVES other destinations of the
         same kind (another free slot, another clear packed top; nearest first): the
         observation's scene graph then says where the item went. Returns the outcome and
-        the action carried out."""
-        reasons, spent = [], [0.0, 0.0]
+        the action carried out, and the packing actions found unreachable (each destination
+        tried in vain; never a put-down, which has no destination to avoid)."""
+        reasons, spent, tried = [], [0.0, 0.0], []
         for done in self._destinations(action):
             outcome = self.hands.place(self._spots(done), self._surface(done))
             spent[0] += outcome.robot_time
             spent[1] += outcome.compute_time
             if outcome.success:
-                return replace(outcome, robot_time=spent[0], compute_time=spent[1]), done
+                return replace(outcome, robot_time=spent[0], compute_time=spent[1]), done, ()
             reasons.append(outcome.failure)
+            tried.append(str(done))
         failure = reasons[0] + (f"; nor at {len(reasons) - 1} other destinations"
                                 if len(reasons) > 1 else "")
-        return replace(outcome, failure=failure, robot_time=spent[0], compute_time=spent[1]), action
+        refused = tuple(tried) if action.name in ("pack-heavy", "pack-light") else ()
+        return (replace(outcome, failure=failure, robot_time=spent[0], compute_time=spent[1]),
+                action, refused)
 
     def _destinations(self, action: Action) -> list[Action]:
         obj, graph = action.obj, self.graph

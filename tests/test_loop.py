@@ -279,3 +279,73 @@ def test_last_looks_find_what_the_robot_walked_away_from(catalogue):
     assert [s["found"] for s in looks] == [[hidden], [], [], []]
     assert looks[0]["look"] == [0.0, 0.0, 0.0] and world.walks[1:] == world.lookouts()
     assert result.robot_time >= 8.0
+
+
+def _refusing(slot_for):
+    """A symbolic world whose robot cannot set heavy item ``o`` down in any slot but
+    ``slot_for[o]``: it says so (``refused``), as the physical world does when no stance
+    reaches a place."""
+    from lesample.loop.world import Observation
+    from lesample.sim.symbolic import SymbolicWorld
+
+    class Refusing(SymbolicWorld):
+        def execute(self, action):
+            if action.name == "pack-heavy" and action.obj in slot_for \
+                    and action.args[1] != slot_for[action.obj]:
+                return Observation(str(action), False, failure="cannot place: out of reach",
+                                   graph=self.graph, refused=(str(action),))
+            return super().execute(action)
+
+    return Refusing
+
+
+@pytest.mark.parametrize("translator", ["direct", "fd"])
+def test_a_place_the_robot_cannot_reach_is_planned_around(catalogue, translator):
+    """The robot can put o3 only in slot 4: each slot it is refused is left out of the plans
+    that follow, never tried twice, and everything is packed; a world that refuses the same
+    but does not say it is for good stops after two same failures."""
+    from lesample.loop.episode import Episode, PerceptionSettings
+    from lesample.loop.planning import PlannerOptions, TaskPlanner
+    from lesample.methods import MethodContext, method
+    from lesample.sim.synthetic import SyntheticDetector
+    import numpy as np
+
+    scene = load_scene("s1")
+    heavy = [o for o, c in scene.classes.items() if catalogue.is_heavy(c)]
+    target = {heavy[0]: "slot4"}
+
+    def run(world):
+        planner = TaskPlanner(PlannerOptions(translator=translator), catalogue)
+        decide = method("ffreplan")(MethodContext(planner, catalogue, np.random.default_rng(0)))
+        episode = Episode(world, SyntheticDetector(catalogue), decide, catalogue,
+                          PerceptionSettings(0.1, "smooth", 0, 4), refused=planner.refused)
+        return episode.run(lambda: planner.calls), planner
+
+    result, planner = run(_refusing(target)(scene))
+    assert result.success, result.stop_reason
+    tried = [s["action"] for s in result.trace if s.get("action", "").startswith(f"(pack-heavy {heavy[0]} ")]
+    assert tried[-1] == f"(pack-heavy {heavy[0]} slot4)" and len(tried) == len(set(tried)) >= 2
+    assert planner.refused == {a for a in tried[:-1]}
+
+    class Silent(_refusing(target)):
+        def execute(self, action):
+            from dataclasses import replace
+            return replace(super().execute(action), refused=())
+
+    silent, _ = run(Silent(scene))
+    assert not silent.success and silent.stop_reason.startswith("stuck: the same action failed")
+
+
+def test_the_operators_a_plan_must_not_use_are_left_out_of_the_sas_task():
+    from lesample import fd_wrapper
+    from lesample.domains.grocery import sas
+
+    scene = load_scene("s1")
+    heavy = {o: o in ("o1", "o3", "o5", "o7") for o in scene.graph.objects}
+    task = sas.sas_task(scene.graph, heavy)
+    ops = task.count("begin_operator")
+    fewer = fd_wrapper.without_operators(task, {"(pack-heavy o1 slot1)", "PICK O2"})
+    assert fewer.count("begin_operator") == ops - 2 == int(fewer.split("begin_operator")[0].split()[-1])
+    assert "\npack-heavy o1 slot1\n" in task and "\npack-heavy o1 slot1\n" not in fewer
+    assert "\npick o2\n" not in fewer and fewer.endswith(task[task.rindex("end_operator") + 12:])
+    assert fd_wrapper.without_operators(task, ()) == task

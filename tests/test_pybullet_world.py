@@ -166,6 +166,24 @@ def test_a_place_into_a_blocked_slot_succeeds_in_another():
         world.close()
 
 
+def test_a_place_no_slot_can_take_names_every_slot_tried_as_refused():
+    """Every slot holds an obstacle: the place fails, the item stays in the hand, and the
+    observation names each packing action tried, which the planner will then avoid."""
+    world = PybulletWorld(_scene(SceneItem("a", "sugar_box", TABLE, xy=SPOT)))
+    try:
+        for x, y in slot_centres(world.stage):
+            create_box_body(world.client, (0.08, 0.12, 0.05), (x, y, 0.86), (1, 1, 1, 1))
+        assert _act(world, "(pick a)").success
+        obs = _act(world, "(pack-heavy a slot1)")
+        assert not obs.success and obs.graph.support["a"] == "hand"
+        assert obs.refused[0] == "(pack-heavy a slot1)" and len(obs.refused) >= 2
+        assert all(r.startswith("(pack-heavy a slot") for r in obs.refused)
+        assert len(set(obs.refused)) == len(obs.refused)
+        assert obs.to_dict()["refused"] == list(obs.refused)
+    finally:
+        world.close()
+
+
 def test_nine_slot_tote_takes_nine_heavy_items():
     """The authors' 3 x 3 box (AUTHORS.md): every cell holds the largest item, the cracker
     box (FACTS.md), and a 9-slot tote is packed with 9 heavy items, physically."""

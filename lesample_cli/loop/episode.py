@@ -118,13 +118,17 @@ class Episode:
     def __init__(self, world: Executor, detector: Detector, method: Method,
                  catalogue: Catalogue, perception: PerceptionSettings, timeout: float = 900.0,
                  on_event: Event | None = None, max_failures: int = 5,
-                 recovery: str = "hold", deadline: Deadline | None = None):
+                 recovery: str = "hold", deadline: Deadline | None = None,
+                 refused: set[str] | None = None):
         if recovery not in RECOVERIES:
             raise ValueError(f"unknown recovery {recovery!r} (known: {', '.join(RECOVERIES)})")
         self.recovery = recovery
         self.world, self.detector, self.method = world, detector, method
         self.catalogue, self.perception, self.timeout = catalogue, perception, timeout
         self.deadline = deadline or Deadline()  # the method's; set before each decision
+        # the ground actions the world refused for good, which the planner leaves out (shared
+        # with it: TaskPlanner.refused); forgotten if without them no plan is left
+        self.refused = refused if refused is not None else set()
         self._start = time.perf_counter()
         self.max_failures = max_failures  # failed actions in a row before giving up
         self._failures_in_row = 0
@@ -278,6 +282,12 @@ class Episode:
             self.emit("timeout", {"error": err, "belief": belief})
             return None
         except (UnsolvableError, NoPlanError) as err:  # a planner fault propagates (40, 41)
+            if self.refused:  # no plan avoids every place refused: try them again instead
+                self.result.trace.append({"decision": "no plan without the refused actions",
+                                          "refused": sorted(self.refused)})
+                self.refused.clear()
+                self._repeated = False
+                return None
             r.stop_reason = f"no plan: {err}"
             return None
         finally:
@@ -305,6 +315,7 @@ class Episode:
                 # object clear: something it never saw may rest on it
                 self._unexplained = action.is_pick and belief.graph.is_clear(action.obj)
                 self._last_failure = f"{action}: {obs.failure}"
+                self.refused.update(obs.refused)
                 key = (str(action), str(obs.failure), repr(obs.graph))
                 self._repeated = key in self._failed  # nothing changed: it would fail again
                 self._failed.add(key)

@@ -69,6 +69,10 @@ class TaskPlanner:
     seconds: float = 0.0
     last: fd_wrapper.PlanResult | None = None  # the last call's result, command line included
     log: list[PlanCall] = field(default_factory=list)
+    # ground actions the world refused for good (``pack-heavy o6 slot9``: the arm cannot set
+    # that item down there), which no plan of this planner's may use again; the episode adds
+    # them. Left out of the SAS task in process; the driver (alias, driver) keeps them.
+    refused: set[str] = field(default_factory=set)
 
     def __post_init__(self) -> None:
         self._scratch: tempfile.TemporaryDirectory | None = None  # for PDDL problems, if any
@@ -100,6 +104,7 @@ class TaskPlanner:
             if self.direct:
                 task = sas.sas_task(graph, {o: c in self.catalogue.heavy_classes
                                             for o, c in hypothesis.items()})
+                task = fd_wrapper.without_operators(task, self.refused)
                 written = time.perf_counter()
                 result = self.last = fd_wrapper.search_sas(task, search=self.options.search,
                                                            time_limit=limit,
@@ -123,9 +128,10 @@ class TaskPlanner:
         written = time.perf_counter()
         try:
             solve = fd_wrapper.plan_inprocess if self.options.inprocess else fd_wrapper.plan
+            extra = {"without": self.refused} if self.options.inprocess else {}
             self.last = solve(self.domain, path, search=self.options.search,
                               alias=self.options.alias, time_limit=limit,
-                              driver=self.options.driver)
+                              driver=self.options.driver, **extra)
             return self.last, written
         finally:
             path.unlink(missing_ok=True)

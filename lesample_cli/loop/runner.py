@@ -57,7 +57,8 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> RunReco
                                              scene.box_slots, config.wrong_top),
                           recovery=config.recovery,
                           timeout=config.timeout, on_event=on_event,
-                          max_failures=config.max_failures, deadline=planner.deadline)
+                          max_failures=config.max_failures, deadline=planner.deadline,
+                          refused=planner.refused)
         result = episode.run(lambda: planner.calls)
         heavy = {o: catalogue.is_heavy(c) for o, c in scene.classes.items()}
         result.fewest_actions = fewest_actions(scene.graph, heavy)

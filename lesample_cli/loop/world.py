@@ -30,12 +30,17 @@ class Observation:
     robot_time: float = 0.0  # simulated seconds the robot moved
     compute_time: float = 0.0  # wall seconds spent on motion planning for this action
     graph: SceneGraph | None = None  # the scene graph's structure after the action
+    # places the robot found it cannot reach with this item at all (``pack-heavy o6 slot9``:
+    # no stance and arm pose sets it down there): trying again would fail the same way
+    refused: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         data: dict[str, Any] = {"action": self.action, "success": self.success,
                                 "picked_class": self.picked_class, "failure": self.failure,
                                 "robot_time": round(self.robot_time, 4),
                                 "compute_time": round(self.compute_time, 4)}
+        if self.refused:
+            data["refused"] = list(self.refused)
         if self.graph is not None:
             data["support"] = dict(self.graph.support)
             data["slot"] = dict(self.graph.slot)
