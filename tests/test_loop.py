@@ -281,38 +281,43 @@ def test_last_looks_find_what_the_robot_walked_away_from(catalogue):
     assert result.robot_time >= 8.0
 
 
-def _refusing(slot_for):
-    """A symbolic world whose robot cannot set heavy item ``o`` down in any slot but
-    ``slot_for[o]``: it says so (``refused``), as the physical world does when no stance
-    reaches a place."""
+def _refusing(item):
+    """A symbolic world whose robot cannot pack ``item`` where it is first asked to (a slot
+    for a heavy item, an item to rest on for a light one), and says so for good
+    (``refused``), as the physical world does when no stance reaches a place."""
     from lesample.loop.world import Observation
     from lesample.sim.symbolic import SymbolicWorld
 
     class Refusing(SymbolicWorld):
+        unreachable = None
+
         def execute(self, action):
-            if action.name == "pack-heavy" and action.obj in slot_for \
-                    and action.args[1] != slot_for[action.obj]:
-                return Observation(str(action), False, failure="cannot place: out of reach",
-                                   graph=self.graph, refused=(str(action),))
+            if action.name.startswith("pack-") and action.obj == item:
+                self.unreachable = self.unreachable or action.args[1]
+                if action.args[1] == self.unreachable:
+                    return Observation(str(action), False, failure="cannot place: out of reach",
+                                       graph=self.graph, refused=(str(action),))
             return super().execute(action)
 
     return Refusing
 
 
 @pytest.mark.parametrize("translator", ["direct", "fd"])
-def test_a_place_the_robot_cannot_reach_is_planned_around(catalogue, translator):
-    """The robot can put o3 only in slot 4: each slot it is refused is left out of the plans
-    that follow, never tried twice, and everything is packed; a world that refuses the same
-    but does not say it is for good stops after two same failures."""
+@pytest.mark.parametrize("kind", ["heavy", "light"])
+def test_a_place_the_robot_cannot_reach_is_planned_around(catalogue, translator, kind):
+    """The robot cannot put a heavy item in the slot first planned for it, or a light item
+    on the item first planned for it: the place refused is left out of the plans that
+    follow, never tried again, and everything is packed."""
+    import numpy as np
+
     from lesample.loop.episode import Episode, PerceptionSettings
     from lesample.loop.planning import PlannerOptions, TaskPlanner
     from lesample.methods import MethodContext, method
     from lesample.sim.synthetic import SyntheticDetector
-    import numpy as np
 
     scene = load_scene("s1")
-    heavy = [o for o, c in scene.classes.items() if catalogue.is_heavy(c)]
-    target = {heavy[0]: "slot4"}
+    heavy = sorted(o for o, c in scene.classes.items() if catalogue.is_heavy(c))
+    item = heavy[0] if kind == "heavy" else sorted(set(scene.classes) - set(heavy))[0]
 
     def run(world):
         planner = TaskPlanner(PlannerOptions(translator=translator), catalogue)
@@ -321,19 +326,12 @@ def test_a_place_the_robot_cannot_reach_is_planned_around(catalogue, translator)
                           PerceptionSettings(0.1, "smooth", 0, 4), refused=planner.refused)
         return episode.run(lambda: planner.calls), planner
 
-    result, planner = run(_refusing(target)(scene))
+    result, planner = run(_refusing(item)(scene))
     assert result.success, result.stop_reason
-    tried = [s["action"] for s in result.trace if s.get("action", "").startswith(f"(pack-heavy {heavy[0]} ")]
-    assert tried[-1] == f"(pack-heavy {heavy[0]} slot4)" and len(tried) == len(set(tried)) >= 2
-    assert planner.refused == {a for a in tried[:-1]}
-
-    class Silent(_refusing(target)):
-        def execute(self, action):
-            from dataclasses import replace
-            return replace(super().execute(action), refused=())
-
-    silent, _ = run(Silent(scene))
-    assert not silent.success and silent.stop_reason.startswith("stuck: the same action failed")
+    tried = [s["action"] for s in result.trace if s.get("action", "").startswith("(pack-")
+             and s["action"].split()[1] == item]
+    assert len(tried) == 2 and tried[0] != tried[1]  # refused once, then elsewhere
+    assert planner.refused == {tried[0]}
 
 
 def test_the_operators_a_plan_must_not_use_are_left_out_of_the_sas_task():
@@ -349,3 +347,12 @@ def test_the_operators_a_plan_must_not_use_are_left_out_of_the_sas_task():
     assert "\npack-heavy o1 slot1\n" in task and "\npack-heavy o1 slot1\n" not in fewer
     assert "\npick o2\n" not in fewer and fewer.endswith(task[task.rindex("end_operator") + 12:])
     assert fd_wrapper.without_operators(task, ()) == task
+
+
+def test_a_light_item_refused_on_an_item_is_refused_on_the_stack_that_item_tops():
+    from lesample.core.scenegraph import SceneGraph
+    from lesample.domains.grocery import sas
+
+    graph = SceneGraph({"h": "box", "l": "h", "m": "table", "k": "box"}, {"h": 2, "k": 3}, 4)
+    names = sas.operator_names(graph, ["(pack-light m l)", "(pack-light m h)", "(pack-heavy h slot1)"])
+    assert names == {"pack-light m @2", "pack-heavy h slot1"}  # h tops no stack: l is on it

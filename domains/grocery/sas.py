@@ -66,6 +66,22 @@ def stack_top(graph: SceneGraph, slot: int) -> str | None:
     return obj
 
 
+def operator_names(graph: SceneGraph, actions: Iterable[str]) -> set[str]:
+    """The operators of ``sas_task(graph, ...)`` that carry out ground ``actions`` (as
+    ``(pack-light o2 o3)``): a light item goes onto a stack, not an item, so packing it on
+    ``o3`` is the operator onto the stack that ``o3`` now tops (none while it tops none; and
+    left out, that operator is out for whatever else would top that stack in the plan)."""
+    names = set()
+    for action in actions:
+        words = action.strip("() ").lower().split()
+        if words[:1] == ["pack-light"] and len(words) == 3:
+            names.update(f"pack-light {words[1]} @{s}" for s in stacks(graph)
+                         if stack_top(graph, s) == words[2])
+        else:
+            names.add(" ".join(words))
+    return names
+
+
 @dataclass
 class _Writer:
     graph: SceneGraph

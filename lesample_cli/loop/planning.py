@@ -104,7 +104,7 @@ class TaskPlanner:
             if self.direct:
                 task = sas.sas_task(graph, {o: c in self.catalogue.heavy_classes
                                             for o, c in hypothesis.items()})
-                task = fd_wrapper.without_operators(task, self.refused)
+                task = fd_wrapper.without_operators(task, sas.operator_names(graph, self.refused))
                 written = time.perf_counter()
                 result = self.last = fd_wrapper.search_sas(task, search=self.options.search,
                                                            time_limit=limit,
