@@ -1,14 +1,16 @@
 """The segmenter's decoding given perfect maps: how far the instances could go if the network
 were never wrong.
 
-For each held-out scene (the ``test`` stream, as ``bench/detector_accuracy.py``) the object
-and core maps are made from the simulator's true instances (``segment.targets``), at the
-network's output scale (1/4 of the image) and, for comparison, at 1/2 and at full
-resolution, and decoded by the shipped ``segment.instances_from_maps``: connected cores, each
-object pixel to the nearest core of its region. Scored as the detector is (mask IoU 0.5
-against every true instance of at least 46 visible pixels). What this misses no training of
-the network can find: an item seen as two pieces (a can in front of a box) gives two cores;
-a sliver thinner than an output pixel has no core of its own and joins its neighbour.
+For each held-out scene (the ``test`` stream, as ``bench/detector_accuracy.py``) the object,
+core and vote maps are made from the simulator's true instances (``segment.targets``,
+``segment.centre_offsets``), at the network's output scale (1/4 of the image) and decoded by
+the shipped ``segment.instances_from_maps``: connected cores, each object pixel to the
+nearest core of its region, instances whose votes meet joined. For comparison, the cores
+alone (the decoding before votes) at 1/4, 1/2 and full resolution. Scored as the detector
+is (mask IoU 0.5 against every true instance of at least 46 visible pixels). What this
+misses no training of the network can find: a sliver thinner than an output pixel has no
+core of its own and joins its neighbour; without votes, an item seen as two pieces (a can
+in front of a box) gives two instances.
 
     python bench/detector_ceiling.py --scenes 400 -o docs/perception/ceiling.json
 """
@@ -22,12 +24,15 @@ from pathlib import Path
 
 import numpy as np
 
-# (output scale, fewest output pixels of a core): the shipped decoding (1/4, 10) first; the
-# same 160 image pixels of core at every scale, and a smaller core for the finer scales
-CONFIGS = ((4, 10), (4, 4), (2, 40), (2, 10), (1, 160), (1, 40))
+# (output scale, fewest output pixels of a core, votes joined within this many output pixels
+# or None): the shipped decoding (1/4, 4, votes within segment.JOIN = 5) first, then votes
+# within 2 (the perfect votes' own best); then cores alone: the same 160 image pixels of core
+# at every scale, and a smaller core
+CONFIGS = ((4, 4, 5.0), (4, 4, 2.0), (4, 10, None), (4, 4, None), (2, 40, None),
+           (2, 10, None), (1, 160, None), (1, 40, None))
 
 
-def decode_truth(scene, scale: int, min_core: int) -> np.ndarray:
+def decode_truth(scene, scale: int, min_core: int, join: float | None) -> np.ndarray:
     from lesample.detector import segment
     from lesample.detector.model import _drop_small
 
@@ -36,7 +41,9 @@ def decode_truth(scene, scale: int, min_core: int) -> np.ndarray:
     maps = segment.targets(inst, scale)
     obj_full = np.zeros((h, w), bool)
     obj_full[:h - h % 16, :w - w % 16] = inst[:h - h % 16, :w - w % 16] > 0
-    found = segment.instances_from_maps(maps[0], maps[1], (h, w), obj_full, scale, min_core)
+    offsets = segment.centre_offsets(inst, scale) if join else None
+    found = segment.instances_from_maps(maps[0], maps[1], (h, w), obj_full, scale, min_core,
+                                        offsets, join or segment.JOIN)
     return _drop_small(found.instances)
 
 
@@ -57,7 +64,7 @@ def main() -> None:
     from lesample.detector.metrics import Tally, mask_iou, match
     from lesample.detector.scenes import scenes
 
-    shipped = (segment.SCALE_OUT, segment.MIN_CORE)
+    shipped = (segment.SCALE_OUT, segment.MIN_CORE_VOTES, segment.JOIN)
 
     tallies = {c: Tally(("item",)) for c in CONFIGS}
     tick = time.perf_counter()
@@ -70,16 +77,16 @@ def main() -> None:
             pairs = match(mask_iou(found, truth, n, len(names)))
             tallies[config].add(np.ones((n, 1)), [0] * len(names), pairs, sizes)
     results = {"scenes": args.scenes, "seed": args.seed, "configs": []}
-    for (scale, min_core), tally in tallies.items():
+    for (scale, min_core, join), tally in tallies.items():
         s = tally.summary()
-        row = {"output_scale": scale, "min_core_output_pixels": min_core,
-               "shipped": (scale, min_core) == shipped,
+        row = {"output_scale": scale, "min_core_output_pixels": min_core, "votes_join": join,
+               "shipped": (scale, min_core, join) == shipped,
                **{k: s[k] for k in ("true_instances", "found_instances", "detection_precision",
                                     "detection_recall", "detection_f1")},
                "recall_by_visible_pixels": s["recall_by_visible_pixels"]}
         results["configs"].append(row)
         small = ", ".join(f"{b['pixels_from']}+: {b['recall']}" for b in s["recall_by_visible_pixels"])
-        print(f"1/{scale}, core >= {min_core}: precision {row['detection_precision']}, recall "
+        print(f"1/{scale}, core >= {min_core}{f', votes within {join}' if join else ''}: precision {row['detection_precision']}, recall "
               f"{row['detection_recall']}, F1 {row['detection_f1']}  (recall by pixels {small})",
               flush=True)
     results["wall_seconds"] = round(time.perf_counter() - tick, 1)

@@ -205,14 +205,19 @@ def test_core_targets_split_touching_instances():
         assert labels.argmax() > 0 and labels.max() > 0.9 * (truth == k).sum()
 
 
-def test_an_item_seen_in_two_pieces_decodes_to_two_instances_even_from_perfect_maps():
+def _box_behind_a_can() -> np.ndarray:
+    truth = np.zeros((64, 128), np.int32)
+    truth[16:48, 8:120] = 1  # a long box ...
+    truth[8:56, 56:72] = 2  # ... with a can standing in front of its middle
+    return truth
+
+
+def test_an_item_seen_in_two_pieces_decodes_to_two_instances_by_its_cores_alone():
     """What bench/detector_ceiling.py measures: the core rule cannot join the pieces of one
     item that something in front cuts apart, however right the maps are."""
     from lesample.detector import segment
 
-    truth = np.zeros((64, 128), np.int32)
-    truth[16:48, 8:120] = 1  # a long box ...
-    truth[8:56, 56:72] = 2  # ... with a can standing in front of its middle
+    truth = _box_behind_a_can()
     obj, core = segment.targets(truth)
     found = segment.instances_from_maps(obj, core, truth.shape, truth > 0, min_core=4)
     assert found.count == 3  # the can, and the box twice
@@ -220,6 +225,38 @@ def test_an_item_seen_in_two_pieces_decodes_to_two_instances_even_from_perfect_m
     box = np.bincount(found.instances[truth == 1], minlength=4)
     pieces = [k for k in range(1, 4) if k != can and box[k] > 0.4 * (truth == 1).sum()]
     assert len(pieces) == 2
+
+
+def test_the_pieces_of_an_item_vote_for_one_centre_and_are_joined():
+    from lesample.detector import segment
+
+    truth = _box_behind_a_can()
+    obj, core = segment.targets(truth)
+    votes = segment.centre_offsets(truth)
+    k = segment.SCALE_OUT
+    rows, cols = np.mgrid[:obj.shape[0], :obj.shape[1]]
+    box = truth[k // 2::k, k // 2::k] == 1
+    centre = np.array([rows[box].mean(), cols[box].mean()])
+    assert np.allclose(rows[box] + votes[0][box], centre[0])  # every box pixel, both pieces
+    assert np.allclose(cols[box] + votes[1][box], centre[1])
+    found = segment.instances_from_maps(obj, core, truth.shape, truth > 0, votes=votes)
+    assert found.count == 2
+    for item in (1, 2):
+        labels = np.bincount(found.instances[truth == item])
+        assert labels.argmax() > 0 and labels.max() > 0.9 * (truth == item).sum()
+
+
+def test_a_box_centred_on_a_larger_one_is_not_joined_to_it_by_their_common_centre():
+    """The ring of the lower box that is seen votes for the middle of the box on top: the
+    same centre, but the lower box encloses the upper one, so they stay two."""
+    from lesample.detector import segment
+
+    truth = np.zeros((96, 96), np.int32)
+    truth[8:88, 8:88] = 1
+    truth[32:64, 32:64] = 2
+    obj, core = segment.targets(truth)
+    votes = segment.centre_offsets(truth)
+    assert segment.instances_from_maps(obj, core, truth.shape, truth > 0, votes=votes).count == 2
 
 
 def test_segmenter_batches_keep_crops_and_targets_aligned():
@@ -235,16 +272,25 @@ def test_segmenter_batches_keep_crops_and_targets_aligned():
     rgb = np.zeros((n, h, w, 3), np.uint8)
     rgb[:, truth > 0] = 255
     target = np.clip(segment.targets(truth) * 255 + 0.5, 0, 255).astype(np.uint8)
-    data = SegSet(rgb, np.zeros((n, h, w), np.float16), np.ones(n, bool), np.stack([target] * n))
+    votes = segment.centre_offsets(truth).astype(np.float16)
+    data = SegSet(rgb, np.zeros((n, h, w), np.float16), np.ones(n, bool), np.stack([target] * n),
+                  np.stack([votes] * n))
     cfg = SimpleNamespace(seg_batch=16, seg_crop=48)
     gen = torch.Generator().manual_seed(0)
     x, y = train_seg._batch(data, cfg, gen, train_seg.noise_bank(cfg, gen))
     k = segment.SCALE_OUT
     out = 48 // k
-    assert x.shape == (16, 5, 48, 48) and y.shape == (16, 2, out, out)
+    assert x.shape == (16, 5, 48, 48) and y.shape == (16, 4, out, out)
     bright = x[:, 0].reshape(16, out, k, out, k).mean(dim=(2, 4)) > 0
     assert torch.equal(bright, y[:, 0] > 0.5)
-    assert segment.SegNet(8)(x[:2]).shape == (2, 2, out, out)  # full resolution in, 1/k out
+    # mirrored or not, every object pixel of a crop votes for the same (the object's) centre
+    cols = torch.arange(out, dtype=torch.float32)
+    for j in range(16):
+        on = y[j, 0] > 0.5
+        if on.any():
+            at = (cols + y[j, 3] * segment.VOTE_NORM)[on]
+            assert torch.allclose(at, at[0].expand_as(at))
+    assert segment.SegNet(8)(x[:2]).shape == (2, 4, out, out)  # full resolution in, 1/k out
 
 
 def test_the_segmenter_folds_the_image_inside_its_first_convolution():
@@ -276,9 +322,36 @@ def test_the_inference_form_of_the_segmenter_computes_the_same_maps():
     with torch.no_grad():
         slow, quick = net(x), fast(x)
     k = segment.SCALE_OUT
-    assert quick.shape == slow.shape == (2, 2, 64 // k, 96 // k)
+    assert quick.shape == slow.shape == (2, 4, 64 // k, 96 // k)
     assert torch.allclose(quick, slow, atol=1e-4)
     assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in fast.modules())
+
+
+def test_the_mirrored_look_turns_its_votes_back_and_older_weights_decode_without_votes():
+    """The mirror's votes point the other way, so the averaged votes of a mirror-symmetric
+    network's input are those of one pass; weights without vote channels (before
+    2026-12-15) still load and segment, by their cores alone."""
+    from lesample.detector import segment
+    from lesample.detector.net import _segmenter
+
+    rgb = np.random.default_rng(0).integers(0, 255, (64, 96, 3), dtype=np.uint8)
+    rgb = np.concatenate([rgb, rgb[:, ::-1]], axis=1)  # symmetric left to right
+    torch.manual_seed(0)
+    net = segment.SegNet(8)
+    single = segment.Segmenter(net, mirror=False, bf16=False).maps(rgb, None)
+    mirrored = segment.Segmenter(net, mirror=True, bf16=False).maps(rgb, None)
+    # on a symmetric image the mirrored pass sees the same image: the average is one pass,
+    # only if the mirror's column votes are negated back
+    flipped = single.votes[1][:, ::-1]
+    assert np.allclose(mirrored.votes[1], (single.votes[1] - flipped) / 2, atol=1e-5)
+    assert np.allclose(mirrored.votes[0], (single.votes[0] + single.votes[0][:, ::-1]) / 2, atol=1e-5)
+
+    old = segment.SegNet(8, outputs=2)
+    loaded = _segmenter({"state_dict": old.state_dict(), "width": 8, "input": segment.INPUT},
+                        "old.pt")
+    maps = loaded.maps(rgb, None)
+    assert maps.votes is None and maps.core.shape == (64 // 4, 192 // 4)
+    assert loaded.segment(rgb, None).instances.shape == rgb.shape[:2]
 
 
 def test_recall_is_reported_by_how_much_of_an_instance_is_seen():

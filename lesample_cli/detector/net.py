@@ -95,7 +95,8 @@ class Classifier:
             from lesample.detector.segment import INPUT
 
             data["segmenter"] = {"state_dict": self.segmenter.net.state_dict(),
-                                 "width": self.segmenter.net.width, "input": INPUT}
+                                 "width": self.segmenter.net.width, "input": INPUT,
+                                 "outputs": self.segmenter.net.outputs}
         torch.save(data, path if hasattr(path, "write") else str(path))
 
 
@@ -140,7 +141,7 @@ def _segmenter(data: Any, source: str):
                           "full-resolution ones (retrain: lesample train-detector)",
                           source=source)
     try:
-        net = SegNet(int(data["width"]))
+        net = SegNet(int(data["width"]), int(data.get("outputs", 2)))  # 2: no votes (older)
         net.load_state_dict(data["state_dict"])
     except (RuntimeError, KeyError, TypeError, ValueError) as err:
         first = str(err).strip().splitlines()[0][:160]

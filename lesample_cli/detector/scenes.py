@@ -58,23 +58,26 @@ class SegSet:
     height: np.ndarray  # (N, h, w) float16, the network's height channel (decimetres)
     has_depth: np.ndarray  # (N,) bool: a table plane was found
     target: np.ndarray  # (N, 2, h/4, w/4) uint8: object, core depth, times 255
+    votes: np.ndarray  # (N, 2, h/4, w/4) float16: offsets to the centre, output pixels
 
     @staticmethod
     def concat(parts: list["SegSet"]) -> "SegSet":
         return SegSet(*(np.concatenate([getattr(p, f) for p in parts])
-                        for f in ("rgb", "height", "has_depth", "target")))
+                        for f in ("rgb", "height", "has_depth", "target", "votes")))
 
 
-def seg_sample(frame: Frame) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray]:
+def seg_sample(frame: Frame) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray, np.ndarray]:
     height = segment.height_map(frame.depth, frame.K)
     h, w = frame.rgb.shape[:2]
     h, w = h - h % 16, w - w % 16  # as the network's input is cropped
     channel = np.zeros((h, w), np.float32) if height is None else \
         segment.height_channel(height[:h, :w])
     target = np.clip(segment.targets(frame.instances) * 255 + 0.5, 0, 255).astype(np.uint8)
-    return frame.rgb[:h, :w].copy(), channel.astype(np.float16), height is not None, target
+    votes = segment.centre_offsets(frame.instances).astype(np.float16)
+    return frame.rgb[:h, :w].copy(), channel.astype(np.float16), height is not None, target, votes
 
 
 def seg_set(samples: list[tuple]) -> SegSet:
-    rgb, height, has_depth, target = zip(*samples)
-    return SegSet(np.stack(rgb), np.stack(height), np.array(has_depth), np.stack(target))
+    rgb, height, has_depth, target, votes = zip(*samples)
+    return SegSet(np.stack(rgb), np.stack(height), np.array(has_depth), np.stack(target),
+                  np.stack(votes))

@@ -2,15 +2,18 @@
 
 A small plain-torch encoder-decoder (``SegNet``) looks at the full-resolution image, each
 2 x 2 block of pixels folded into channels (space to depth), so that its layers run at half
-resolution but see every pixel; it gives, at quarter resolution, two maps per pixel:
-*object* (any grocery item, as opposed to table, tote, robot, distractors and sky) and *core* (how deep inside its own instance the
-pixel lies: the distance to the instance's border divided by the instance's largest such
-distance, so 1 at the centre of every instance, small or large). Instances are the connected
-cores (``CORE`` and above); every object pixel then joins the nearest core of its own
-connected object region (a learned split of touching objects, as in the deep watershed
+resolution but see every pixel; it gives, at quarter resolution, four maps per pixel:
+*object* (any grocery item, as opposed to table, tote, robot, distractors and sky), *core*
+(how deep inside its own instance the pixel lies: the distance to the instance's border
+divided by the instance's largest such distance, so 1 at the centre of every instance, small
+or large) and a *vote*, the offset from the pixel to the centroid of its instance's visible
+pixels (as the centre votes of Panoptic-DeepLab, Cheng et al., 2020). Instances are the
+connected cores (``CORE`` and above); every object pixel then joins the nearest core of its
+own connected object region (a learned split of touching objects, as in the deep watershed
 transform of Bai and Urtasun, 2017), and a region with no core is an instance of its own.
-The quarter-resolution labels are carried to full resolution and cut by the full-resolution
-object map.
+Instances whose pixels vote for one centre are then one: the pieces of an item that another
+in front cuts apart, the fragments of a core that broke. The quarter-resolution labels are
+carried to full resolution and cut by the full-resolution object map.
 
 Depth, when given, enters as each pixel's height above the table plane, fitted by RANSAC on
 the back-projected depth (camera frame, so no camera pose is needed), and a channel saying
@@ -21,6 +24,7 @@ is trained with the depth channels dropped from a share of its scenes.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import torch
@@ -39,6 +43,16 @@ CORE = 0.45  # a core pixel lies this deep inside its instance (0 border .. 1 ce
 OBJECT = 0.5
 MIN_CORE = 10  # output pixels of a core
 MIN_REGION = 4  # output pixels of an object region with no core that is an instance
+VOTE_NORM = 8.0  # output pixels: the network's two vote channels are the offset over this
+# The votes' decoding, chosen on the 120 validation renders with the shipped weights
+# (2026-12-15, fifth session), F1 with depth / RGB alone: cores alone (MIN_CORE) 0.888 /
+# 0.851; with votes JOIN 2: 0.885 / 0.847, 3: 0.889 / 0.850, 4: 0.895 / 0.858, 5: 0.898 /
+# 0.858, 6: 0.900 / 0.856; FRAGMENT 0.3 / 0.5 / 0.8 at JOIN 5: 0.896 / 0.898 / 0.898. With
+# perfect maps (bench/detector_ceiling.py) the guard costs nothing and the can in front of
+# a box needs it (tests/test_detector.py).
+JOIN = 5.0  # output pixels between two instances' votes below which they may be one
+FRAGMENT = 0.5  # what may join an instance that votes for its own core: below this share of it
+MIN_CORE_VOTES = 4  # output pixels of a core when votes join the fragments a small core makes
 HEIGHT_SCALE = 10.0  # metres -> decimetres
 PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the height map
 MIN_PLANE_SHARE = 0.05  # the table holds at least this share of the seen area
@@ -86,9 +100,10 @@ class SegNet(nn.Module):
     (feature-pyramid style: the coarse features upsampled and added to a 1x1 projection of
     the finer ones)."""
 
-    def __init__(self, width: int = 12):
+    def __init__(self, width: int = 12, outputs: int = 4):
         super().__init__()
         w = self.width = width
+        self.outputs = outputs  # 2: object, core (weights of before 2026-12-15); 4: and votes
         self.stem = nn.Sequential(_bn_relu(FoldedConv(IN_CHANNELS, w)), _conv(w, w))  # 1/4
         self.down1 = nn.Sequential(_conv(w, 2 * w, 2), _conv(2 * w, 2 * w))  # 1/8
         self.down2 = nn.Sequential(_conv(2 * w, 4 * w, 2), _conv(4 * w, 4 * w))  # 1/16
@@ -96,7 +111,7 @@ class SegNet(nn.Module):
         self.fuse1 = _conv(2 * w, 2 * w)
         self.top1 = nn.Conv2d(2 * w, w, 1)
         self.fuse0 = _conv(w, w)
-        self.head = nn.Conv2d(w, 2, 1)
+        self.head = nn.Conv2d(w, outputs, 1)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         up = nn.functional.interpolate
@@ -208,14 +223,19 @@ def height_channel(height: np.ndarray) -> np.ndarray:
 
 # --- training targets ----------------------------------------------------------------------
 
+def _sampled(instances: np.ndarray, scale: int) -> np.ndarray:
+    """The instance label at the centre of each output pixel."""
+    h, w = instances.shape
+    h, w = h - h % 16, w - w % 16
+    return instances[scale // 2:h:scale, scale // 2:w:scale]
+
+
 def targets(instances: np.ndarray, scale: int = SCALE_OUT) -> np.ndarray:
     """(2, H/scale, W/scale) float32 targets from a full-resolution instance map: object, core
     depth (the network's are at ``SCALE_OUT``)."""
     from scipy import ndimage
 
-    h, w = instances.shape
-    h, w = h - h % 16, w - w % 16
-    lab = instances[scale // 2:h:scale, scale // 2:w:scale]
+    lab = _sampled(instances, scale)
     out = np.zeros((2,) + lab.shape, np.float32)
     out[0] = lab > 0
     # a pixel's distance to the nearest pixel of another label (its own instance's border)
@@ -233,6 +253,21 @@ def targets(instances: np.ndarray, scale: int = SCALE_OUT) -> np.ndarray:
     return out
 
 
+def centre_offsets(instances: np.ndarray, scale: int = SCALE_OUT) -> np.ndarray:
+    """(2, H/scale, W/scale) float32: from each object pixel to the centroid of its instance's
+    visible pixels (rows, columns; output pixels), 0 off the objects. Every piece of an item
+    that something in front cuts apart points at the same place: its vote for the item."""
+    lab = _sampled(instances, scale)
+    n = int(lab.max())
+    rows, cols = np.mgrid[:lab.shape[0], :lab.shape[1]].astype(np.float64)
+    count = np.maximum(np.bincount(lab.ravel(), minlength=n + 1), 1)
+    out = np.zeros((2,) + lab.shape, np.float32)
+    for axis, at in enumerate((rows, cols)):
+        centre = np.bincount(lab.ravel(), at.ravel(), minlength=n + 1) / count
+        out[axis] = np.where(lab > 0, centre[lab] - at, 0.0)
+    return out
+
+
 # --- from the network's maps to instances --------------------------------------------------
 
 @dataclass
@@ -243,11 +278,57 @@ class Segmentation:
 
 def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int],
                         obj_full: np.ndarray, scale: int = SCALE_OUT,
-                        min_core: int = MIN_CORE) -> Segmentation:
+                        min_core: int | None = None, votes: np.ndarray | None = None,
+                        join: float = JOIN) -> Segmentation:
     """Connected cores, each object pixel joined to the nearest core of its own connected
     object region (a region with no core is one instance of its own), at the maps'
-    resolution; then carried to ``shape`` and cut by ``obj_full``, the full-resolution
-    object map."""
+    resolution; with ``votes`` (``centre_offsets``' maps), instances whose pixels vote for
+    centres less than ``join`` output pixels apart are one. Then carried to ``shape`` and cut
+    by ``obj_full``, the full-resolution object map."""
+    if min_core is None:
+        min_core = MIN_CORE if votes is None else MIN_CORE_VOTES
+    low, count = label_maps(obj, core, min_core)
+    if votes is not None:
+        low, count = join_by_votes(low, count, votes, core, join)
+    return Segmentation(to_full(low, shape, obj_full, scale), count)
+
+
+def join_by_votes(low: np.ndarray, count: int, votes: np.ndarray, core: np.ndarray,
+                  join: float = JOIN) -> tuple[np.ndarray, int]:
+    """Instances (labels 1..count) whose pixels' votes (pixel plus offset, the median over
+    each instance) lie less than ``join`` output pixels apart are one instance: the pieces
+    of an item cut apart by another in front of it, and the fragments of one whose core
+    broke in two. Not when the centre they vote for is in the core of one of the two and the
+    other is more than a ``FRAGMENT`` of it: a can in front of the middle of a box, whose
+    pieces vote for the can's centre; a box lying centred on a larger one, whose visible
+    ring votes for the middle of the box on top. Labels renumbered 1..n."""
+    from scipy import ndimage
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    if count < 2:
+        return low, count
+    rows, cols = np.mgrid[:low.shape[0], :low.shape[1]]
+    index = np.arange(1, count + 1)
+    at = np.stack([ndimage.median(rows + votes[0], low, index),
+                   ndimage.median(cols + votes[1], low, index)], axis=1)
+    close = np.linalg.norm(at[:, None] - at[None], axis=2) < join
+    sizes = np.bincount(low.ravel(), minlength=count + 1)[1:]
+    for a, b in zip(*np.nonzero(np.triu(close, 1))):
+        r, c = np.round((at[a] + at[b]) / 2).astype(int)
+        inside = 0 <= r < low.shape[0] and 0 <= c < low.shape[1]
+        if inside and low[r, c] in (a + 1, b + 1) and core[r, c] > CORE:
+            held = low[r, c] - 1  # votes for its own core: an item by itself
+            other = a if held == b else b
+            if sizes[other] >= FRAGMENT * sizes[held]:  # too big to be a fragment of it
+                close[a, b] = close[b, a] = False
+    _, group = connected_components(csr_matrix(close), directed=False)
+    relabel = np.concatenate([[0], group + 1]).astype(np.int32)
+    return relabel[low], int(group.max()) + 1
+
+
+def label_maps(obj: np.ndarray, core: np.ndarray, min_core: int = MIN_CORE) -> tuple[np.ndarray, int]:
+    """The instances at the maps' resolution (``instances_from_maps``): labels 1..count."""
     from scipy import ndimage
 
     fg = obj > OBJECT
@@ -272,11 +353,17 @@ def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int
         _, (iy, ix) = ndimage.distance_transform_edt(inside == 0, return_indices=True)
         low[box][mine] = remap[inside[iy, ix]][mine]
         count += len(cores)
+    return low, count
+
+
+def to_full(low: np.ndarray, shape: tuple[int, int], obj_full: np.ndarray,
+            scale: int = SCALE_OUT) -> np.ndarray:
+    """Labels at the maps' resolution carried to ``shape``, cut by the full-resolution
+    object map."""
     h, w = shape
     rows = np.minimum(np.arange(h) // scale, low.shape[0] - 1)
     cols = np.minimum(np.arange(w) // scale, low.shape[1] - 1)
-    full = low[rows][:, cols] * obj_full
-    return Segmentation(full.astype(np.int32), count)
+    return (low[rows][:, cols] * obj_full).astype(np.int32)
 
 
 def native_bf16() -> bool:
@@ -306,34 +393,44 @@ class Segmenter:
             self.fast = self.fast.to(memory_format=torch.channels_last)
 
     @torch.no_grad()
-    def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> tuple[np.ndarray, ...]:
-        """Object and core probabilities at quarter resolution, and the object map at full
-        resolution (bilinear), for the image's area that is a multiple of 16 pixels. One
-        image runs on one thread (faster than two on a shared machine)."""
+    def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> "Maps":
+        """Object and core probabilities and the votes at quarter resolution, and the object
+        map at full resolution (bilinear), for the image's area that is a multiple of 16
+        pixels. One image runs on one thread (faster than two on a shared machine)."""
         x = torch.from_numpy(net_input(rgb, height))[None]
         layout = torch.channels_last if self.bf16 else torch.contiguous_format
         threads = torch.get_num_threads()
         torch.set_num_threads(1)
         try:
             with torch.autocast("cpu", dtype=torch.bfloat16, enabled=self.bf16):
-                logits = self.fast(x.contiguous(memory_format=layout)).float()
+                out = self.fast(x.contiguous(memory_format=layout)).float()
                 if self.mirror:  # one pass each: faster here than a batch of two
-                    mirrored = x.flip(3).contiguous(memory_format=layout)
-                    logits = (logits + self.fast(mirrored).float().flip(3)) / 2
+                    mirrored = self.fast(x.flip(3).contiguous(memory_format=layout)).float().flip(3)
+                    if self.net.outputs == 4:
+                        mirrored[:, 3].neg_()  # a vote to the left, seen mirrored
+                    out = (out + mirrored) / 2
         finally:
             torch.set_num_threads(threads)
-        prob = torch.sigmoid(logits)
+        prob = torch.sigmoid(out[:, :2])
         h, w = rgb.shape[:2]
         hc, wc = h - h % 16, w - w % 16
-        full = nn.functional.interpolate(logits[:, :1], size=(hc, wc), mode="bilinear",
+        full = nn.functional.interpolate(out[:, :1], size=(hc, wc), mode="bilinear",
                                          align_corners=False)
         obj_full = np.zeros((h, w), bool)
         obj_full[:hc, :wc] = (full[0, 0] > 0).numpy()
-        return prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full
+        votes = (out[0, 2:] * VOTE_NORM).numpy() if self.net.outputs == 4 else None
+        return Maps(prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full, votes)
 
     def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:
-        obj, core, obj_full = self.maps(rgb, height)
-        return instances_from_maps(obj, core, rgb.shape[:2], obj_full)
+        m = self.maps(rgb, height)
+        return instances_from_maps(m.obj, m.core, rgb.shape[:2], m.obj_full, votes=m.votes)
+
+
+class Maps(NamedTuple):
+    obj: np.ndarray  # (H/4, W/4) probability of an object
+    core: np.ndarray  # (H/4, W/4) core depth, 0 .. 1
+    obj_full: np.ndarray  # (H, W) bool, the object map at full resolution
+    votes: np.ndarray | None  # (2, H/4, W/4) offsets to the centre, output pixels; or None
 
 
 # --- with depth: split an instance whose top faces stand at different heights --------------

@@ -144,6 +144,7 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> Classifier:
     del seg_set
     x, f = to_tensors(train_set.patches, train_set.features)
     y = torch.from_numpy(train_set.labels)
+    torch.manual_seed(cfg.seed)  # the classifier's first weights, whatever the segmenter drew
     net = CropNet(len(classes))
     opt = torch.optim.AdamW(net.parameters(), lr=cfg.lr, weight_decay=1e-4)
     steps = cfg.epochs * -(-len(y) // cfg.batch)

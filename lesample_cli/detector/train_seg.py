@@ -4,7 +4,7 @@ Each step draws a batch of scenes and a square crop of each (the network is full
 convolutional, so it trains on crops and runs on the whole image), with colour noise, a
 mirror, jittered height (depth noise) and, on 40 % of the samples, no depth at all: one
 network for RGB-D and RGB. Loss: binary cross-entropy on the object map and on the core
-depth (a soft target in [0, 1]). On a CPU with native bfloat16 the forward pass runs in
+depth (a soft target in [0, 1]), Huber on the votes for each pixel's instance centre. On a CPU with native bfloat16 the forward pass runs in
 bfloat16 autocast (the loss, the optimiser and the weights stay float32).
 """
 
@@ -18,9 +18,10 @@ import torch
 from torch import nn
 
 from lesample.detector.scenes import SegSet
-from lesample.detector.segment import SCALE_OUT, SegNet, Segmenter, native_bf16
+from lesample.detector.segment import SCALE_OUT, VOTE_NORM, SegNet, Segmenter, native_bf16
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
+VOTE_WEIGHT = 0.25  # of the votes' loss (Huber, on object pixels) beside the maps' BCE
 THREADS = 2  # fixed, so a seed gives the same weights; the renders are done by then
 
 
@@ -65,11 +66,24 @@ def _batch(data: SegSet, cfg, gen: torch.Generator,
     on = depth.float().view(b, 1, 1)
     inp[..., 3] = hgt * on
     inp[..., 4] = on
-    tgt = torch.from_numpy(np.stack([data.target[i, :, y // k:(y + c) // k, x // k:(x + c) // k]
-                                     for i, y, x in cut])).float() / 255.0
+    window = [(i, slice(y // k, (y + c) // k), slice(x // k, (x + c) // k)) for i, y, x in cut]
+    tgt = torch.from_numpy(np.stack([data.target[i, :, r, s] for i, r, s in window])).float() / 255.0
+    votes = torch.from_numpy(np.stack([data.votes[i, :, r, s] for i, r, s in window])).float()
     inp[flip] = inp[flip].flip(2)
     tgt[flip] = tgt[flip].flip(3)
-    return inp.permute(0, 3, 1, 2), tgt  # (B, 5, c, c) viewed over channels-last memory
+    votes[flip] = votes[flip].flip(3)
+    votes[flip, 1] *= -1  # mirrored, a vote to the right points left
+    # (B, 5, c, c) viewed over channels-last memory; (B, 4, c/k, c/k): object, core, votes
+    return inp.permute(0, 3, 1, 2), torch.cat([tgt, votes / VOTE_NORM], 1)
+
+
+def seg_loss(out: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Binary cross-entropy on the object and core maps; Huber on the votes, over the
+    object pixels only (elsewhere a vote means nothing)."""
+    maps = nn.functional.binary_cross_entropy_with_logits(out[:, :2], target[:, :2])
+    on = target[:, :1] > 0.5
+    votes = nn.functional.huber_loss(out[:, 2:], target[:, 2:], reduction="none", delta=1.0)
+    return maps + VOTE_WEIGHT * (votes * on).sum() / (2 * on.sum()).clamp(min=1)
 
 
 def train_segmenter(data: SegSet, cfg, log: Callable[[str], None] = print) -> Segmenter:
@@ -89,14 +103,13 @@ def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
     bank = noise_bank(cfg, gen)
     opt = torch.optim.AdamW(net.parameters(), lr=cfg.seg_lr, weight_decay=1e-4)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, cfg.seg_lr, total_steps=max(cfg.seg_steps, 1))
-    loss_fn = nn.functional.binary_cross_entropy_with_logits
     tick, running = time.perf_counter(), 0.0
     net.train()
     for step in range(cfg.seg_steps):
         x, y = _batch(data, cfg, gen, bank)
         with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
             out = net(x)
-        loss = loss_fn(out.float(), y)
+        loss = seg_loss(out.float(), y)
         opt.zero_grad()
         loss.backward()
         opt.step()
