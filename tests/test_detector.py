@@ -161,6 +161,26 @@ def test_an_object_in_front_is_not_a_support():
     assert geometry.supports([big, front], 4)["big"] == ("table", None)
 
 
+def test_a_load_well_above_the_table_rests_on_what_shows_beneath_it():
+    """Only the front of the lower box shows (its load hides the rest), so the load's centre
+    is not over what is seen of it: the tipping test fails, but an object 8 cm above the
+    table rests on something, and the lower box shows its top at the load's bottom."""
+    def front_of(height):
+        whole = _cuboid("a", 0.4, 0.5, (0.2, 0.16, height), TABLE)
+        pts = whole.points[whole.points[:, 0] < 0.36]
+        lo, hi = np.percentile(pts[:, :2], 2, axis=0), np.percentile(pts[:, :2], 98, axis=0)
+        z = np.percentile(pts[:, 2], [2, 98])
+        return geometry.Seen("a", pts, lo, hi, float(z[0]), float(z[1]))
+
+    base, load = front_of(0.08), _cuboid("b", 0.42, 0.5, (0.1, 0.1, 0.04), TABLE + 0.08)
+    assert geometry._support_points(load, base) == 0  # the tipping test
+    assert geometry.supports([base, load], 4)["b"] == ("a", None)
+    # 5 cm up is not clearly lifted (a box whose lower part is hidden may look that high)
+    base, load = front_of(0.05), _cuboid("b", 0.42, 0.5, (0.1, 0.1, 0.04), TABLE + 0.05)
+    assert geometry._support_points(load, base, tipping=False) >= geometry.MIN_SUPPORT_POINTS
+    assert geometry.supports([base, load], 4)["b"] == ("table", None)
+
+
 def test_one_object_per_support_and_per_slot():
     base = _cuboid("a", 0.4, 0.5, (0.2, 0.16, 0.06), TABLE)
     one = _cuboid("b", 0.37, 0.5, (0.06, 0.06, 0.03), TABLE + 0.06)

@@ -23,6 +23,10 @@ STACK_BELOW = 0.035  # a support's top lies at most this far below the object's 
 STACK_ABOVE = 0.015  # ... or this far above it (depth noise, the edge of a face)
 FOOTPRINT_MARGIN = 0.02  # metres around the object's footprint where its support shows
 MIN_SUPPORT_POINTS = 6
+# an object's bottom this far (metres) above the table or tote floor rests on something: if
+# no support passes the tipping test, the best below it without the test (on the validation
+# renders with depth, supports right 631 -> 635 of 725 at 0.04, 637 at 0.06, 632 at 0.03)
+LIFTED = 0.06
 HEIGHT_GAP = 0.01  # metres: points below such a gap are not the instance's (_attached)
 
 
@@ -68,13 +72,13 @@ def _within(point_lo, point_hi, lo, hi) -> bool:
     return bool(np.all(point_lo >= lo - FOOTPRINT_MARGIN) and np.all(point_hi <= hi + FOOTPRINT_MARGIN))
 
 
-def _support_points(obj: Seen, other: Seen) -> int:
+def _support_points(obj: Seen, other: Seen, tipping: bool = True) -> int:
     """How many of ``other``'s points lie just below ``obj``'s bottom, near its footprint;
     none unless ``obj``'s centre is over what is seen of ``other`` (else it would tip), or
     ``other`` is seen only within ``obj``'s footprint (mostly hidden beneath it). An object
     standing in front of ``obj`` hides its lower part but passes neither test."""
     centre = np.array(obj.center[:2])
-    if not (_within(centre, centre, other.lo, other.hi) or
+    if tipping and not (_within(centre, centre, other.lo, other.hi) or
             _within(other.lo, other.hi, obj.lo, obj.hi)):
         return 0
     p = other.points
@@ -100,17 +104,21 @@ def in_box(obj: Seen, box_slots: int, box_xy=None) -> bool:
         np.count_nonzero(inside) >= IN_BOX_FRACTION * len(p)
 
 
-def _stack_candidates(objs: list[Seen], box_slots: int) -> list[tuple[int, str, str]]:
+def _stack_candidates(objs: list[Seen], box_slots: int,
+                      lifted: bool = False) -> list[tuple[int, str, str]]:
     """(points, object, support) for every pair where the support shows enough surface just
-    below the object's bottom; only a lower-topped instance may carry a higher one."""
+    below the object's bottom; only a lower-topped instance may carry a higher one. With
+    ``lifted``, only objects seen clearly above the table or tote floor (``LIFTED``), and
+    without the tipping test: such an object rests on something, and the support's seen
+    footprint is only what shows of it (often its front, the rest hidden by its load)."""
     out = []
     for obj in objs:
         fixed = layout.box_floor_z() if in_box(obj, box_slots) else layout.TABLE_TOP_Z
-        if obj.bottom <= fixed + STACK_ABOVE:
+        if obj.bottom <= fixed + (LIFTED if lifted else STACK_ABOVE):
             continue
         for other in objs:
             if other.name != obj.name and other.top < obj.top:
-                count = _support_points(obj, other)
+                count = _support_points(obj, other, tipping=not lifted)
                 if count >= MIN_SUPPORT_POINTS:
                     out.append((count, obj.name, other.name))
     return sorted(out, reverse=True)
@@ -122,9 +130,11 @@ def supports(objs: list[Seen], box_slots: int) -> dict[str, tuple[str, int | Non
     free slot). Supports cannot form a cycle, as a support's top is below its load's."""
     result: dict[str, tuple[str, int | None]] = {}
     carrying: set[str] = set()
-    for _, obj, below in _stack_candidates(objs, box_slots):
-        if obj not in result and below not in carrying:
-            result[obj], _ = (below, None), carrying.add(below)
+    for candidates in (_stack_candidates(objs, box_slots),
+                       _stack_candidates(objs, box_slots, lifted=True)):
+        for _, obj, below in candidates:
+            if obj not in result and below not in carrying:
+                result[obj], _ = (below, None), carrying.add(below)
     taken: set[int] = set()
     for obj in sorted((o for o in objs if o.name not in result), key=lambda o: o.bottom):
         x, y, _ = obj.center
