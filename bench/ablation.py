@@ -45,8 +45,10 @@ def by_task(path: Path, method: str) -> dict[tuple, dict]:
 
 
 def main() -> None:
+    from lesample.cli import count
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=2)
+    parser.add_argument("--runs", type=count(1), default=2)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--noise", default="swap,calibrated,confuse")
     parser.add_argument("-o", "--output", default="results/ablation")

@@ -55,8 +55,10 @@ def row(method: str, iterations: int, preferred: bool, path: Path) -> str:
 
 
 def main() -> None:
+    from lesample.cli import count
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=2)
+    parser.add_argument("--runs", type=count(1), default=2)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--entropies", default="0.4")
     parser.add_argument("--noise", default="confuse")

@@ -32,8 +32,10 @@ def report(name: str, times: list[float]) -> None:
 
 
 def main() -> None:
+    from lesample.cli import count
+
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--runs", type=int, default=10)
+    parser.add_argument("--runs", type=count(1), default=10)
     runs = parser.parse_args().runs
     example = str(problems.path("example.pddl"))
     report("lesample plan (8 items)", timed(LESAMPLE + ["plan", example, "-o", "/dev/null"], runs))

@@ -49,9 +49,11 @@ def _headline(s: dict) -> dict:
 
 
 def main() -> None:
+    from lesample.cli import count
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--weights", default=None, help="weights file (default: shipped)")
-    parser.add_argument("--scenes", type=int, default=400, help="test scenes (3 to 12 items)")
+    parser.add_argument("--scenes", type=count(1), default=400, help="test scenes (3 to 12 items)")
     parser.add_argument("--dense-scenes", type=int, default=50, help="dense test scenes")
     parser.add_argument("--dense-items", type=int, default=20, help="items asked of a dense scene")
     parser.add_argument("--seed", type=int, default=0, help="seed of the test stream")

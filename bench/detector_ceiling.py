@@ -48,8 +48,10 @@ def decode_truth(scene, scale: int, min_core: int, join: float | None) -> np.nda
 
 
 def main() -> None:
+    from lesample.cli import count
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenes", type=int, default=400, help="held-out scenes")
+    parser.add_argument("--scenes", type=count(1), default=400, help="held-out scenes")
     parser.add_argument("--seed", type=int, default=0, help="seed of the test stream")
     parser.add_argument("-o", "--output", default=None, help="results JSON file")
     args = parser.parse_args()

@@ -36,21 +36,14 @@ def turned(jittered):
     return pose
 
 
-def _count(least: int):
-    """An argparse type: an integer of at least ``least`` (else argparse's one-line error)."""
-    def parse(text: str) -> int:
-        if not text.lstrip("-").isdigit() or int(text) < least:
-            raise argparse.ArgumentTypeError(f"expected an integer >= {least}, got {text!r}")
-        return int(text)
-    return parse
-
-
 def main() -> None:
+    from lesample.cli import count
+
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--scenes", type=_count(1), default=100)
-    ap.add_argument("--start", type=_count(0), default=200, help="first scene of the stream")
+    ap.add_argument("--scenes", type=count(1), default=100)
+    ap.add_argument("--start", type=count(0), default=200, help="first scene of the stream")
     ap.add_argument("--split", choices=("val", "test"), default="val", help="seed stream")
-    ap.add_argument("--seed", type=_count(0), default=0)
+    ap.add_argument("--seed", type=count(0), default=0)
     args = ap.parse_args()
 
     from lesample.detector.data import jittered_camera

@@ -48,8 +48,10 @@ def summary(records) -> None:
 
 
 def main() -> None:
+    from lesample.cli import count
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=2)
+    parser.add_argument("--runs", type=count(1), default=2)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--methods", default="lesample,ffreplan")
     parser.add_argument("--scenes", default=",".join(LARGE))

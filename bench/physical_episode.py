@@ -17,10 +17,12 @@ PAPER_TIME_PER_ACTION = 11.5  # s, Table I, LESAMPLE at H 0.3-0.5
 
 
 def main() -> None:
+    from lesample.cli import count
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scene", default="s1")
     parser.add_argument("--entropy", type=float, default=0.3)
-    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--runs", type=count(1), default=3)
     parser.add_argument("--timeout", type=float, default=120.0,
                         help="episode time limit, s (the paper's is 900; a place that keeps "
                              "failing is retried until it)")

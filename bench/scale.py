@@ -303,11 +303,13 @@ def report(data: dict) -> str:
 
 
 def main() -> None:
+    from lesample.cli import count
+
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--sizes", default="8,12,16,20,30,50")
-    parser.add_argument("--scenes", type=int, default=3)
-    parser.add_argument("--runs", type=int, default=2, help="seeds per scene and method")
+    parser.add_argument("--scenes", type=count(1), default=3)
+    parser.add_argument("--runs", type=count(1), default=2, help="seeds per scene and method")
     parser.add_argument("--entropy", type=float, default=0.3)
     parser.add_argument("--methods", default=",".join(METHODS))
     parser.add_argument("-o", "--output", default="results/scale")

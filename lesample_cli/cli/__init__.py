@@ -18,7 +18,7 @@ from typing import NoReturn
 import click
 
 from lesample import __version__
-from lesample.errors import INTERNAL_ERROR, INTERRUPTED, LesampleError, one_line
+from lesample.errors import FILE_ERROR, INTERNAL_ERROR, INTERRUPTED, LesampleError, one_line
 
 SUBCOMMANDS = {
     "capture": "lesample.cli.capture:capture",
@@ -101,7 +101,6 @@ class LazyGroup(click.Group):
 def errors_as_exit() -> Iterator[None]:
     """Inside: a user's error is its one line and exit code, a signal exit 130, and anything
     else (a bug) one line and exit 1, unless LESAMPLE_DEBUG asks for the traceback."""
-    from lesample.errors import FILE_ERROR
     from lesample.fd_wrapper.process import Terminated, raise_on_termination
 
     raise_on_termination()
@@ -127,6 +126,18 @@ def errors_as_exit() -> Iterator[None]:
             raise
         fail(f"internal error: {type(err).__name__}: {err} (LESAMPLE_DEBUG=1 shows the "
              "traceback; please report it)", INTERNAL_ERROR)
+
+
+def count(least: int) -> Callable[[str], int]:
+    """An argparse type for a benchmark script: an integer of at least ``least`` (else
+    argparse's one-line error, exit 2)."""
+    import argparse
+
+    def parse(text: str) -> int:
+        if not text.lstrip("-").isdigit() or int(text) < least:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {least}, got {text!r}")
+        return int(text)
+    return parse
 
 
 def script(entry: Callable[[], object]) -> NoReturn:

@@ -398,6 +398,7 @@ class Segmenter:
         map at full resolution (bilinear), for the image's area that is a multiple of 16
         pixels. One image runs on one thread (faster than two on a shared machine)."""
         x = torch.from_numpy(net_input(rgb, height))[None]
+        voting = self.net.outputs == 4  # weights from before the votes have 2 outputs
         layout = torch.channels_last if self.bf16 else torch.contiguous_format
         threads = torch.get_num_threads()
         torch.set_num_threads(1)
@@ -406,7 +407,7 @@ class Segmenter:
                 out = self.fast(x.contiguous(memory_format=layout)).float()
                 if self.mirror:  # one pass each: faster here than a batch of two
                     mirrored = self.fast(x.flip(3).contiguous(memory_format=layout)).float().flip(3)
-                    if self.net.outputs == 4:
+                    if voting:
                         mirrored[:, 3].neg_()  # a vote to the left, seen mirrored
                     out = (out + mirrored) / 2
         finally:
@@ -418,7 +419,7 @@ class Segmenter:
                                          align_corners=False)
         obj_full = np.zeros((h, w), bool)
         obj_full[:hc, :wc] = (full[0, 0] > 0).numpy()
-        votes = (out[0, 2:] * VOTE_NORM).numpy() if self.net.outputs == 4 else None
+        votes = (out[0, 2:] * VOTE_NORM).numpy() if voting else None
         return Maps(prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full, votes)
 
     def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:

@@ -4,8 +4,9 @@ Each step draws a batch of scenes and a square crop of each (the network is full
 convolutional, so it trains on crops and runs on the whole image), with colour noise, a
 mirror, jittered height (depth noise) and, on 40 % of the samples, no depth at all: one
 network for RGB-D and RGB. Loss: binary cross-entropy on the object map and on the core
-depth (a soft target in [0, 1]), Huber on the votes for each pixel's instance centre. On a CPU with native bfloat16 the forward pass runs in
-bfloat16 autocast (the loss, the optimiser and the weights stay float32).
+depth (a soft target in [0, 1]), Huber on the votes for each pixel's instance centre. On a
+CPU with native bfloat16 the forward pass runs in bfloat16 autocast (the loss, the optimiser
+and the weights stay float32).
 """
 
 from __future__ import annotations
