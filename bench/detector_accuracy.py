@@ -43,7 +43,8 @@ def run(detector, split_scenes, label: str) -> dict:
 
 def _headline(s: dict) -> dict:
     keys = ("true_instances", "detection_precision", "detection_recall", "detection_f1",
-            "top1_accuracy", "ece_top1", "supports_right", "ms_per_image_median",
+            "top1_accuracy", "ece_top1", "supports_right", "supports_right_when_support_found",
+            "ms_per_image_median",
             "ms_per_image_p90", "items_per_scene_mean")
     return {k: s.get(k) for k in keys}
 

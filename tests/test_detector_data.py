@@ -100,3 +100,8 @@ def test_evaluate_renders_writes_the_scores(tmp_path):
     assert result.exit_code == 0, result.output
     summary = json.loads((tmp_path / "results.json").read_text())
     assert summary["mode"] == "rgb-d" and summary["supports_checked"] > 0
+    stacking = summary["recall_by_stacking"]
+    assert sum(b["true"] for b in stacking.values()) == summary["true_instances"]
+    assert 0 <= summary["supports_with_support_unfound"] <= summary["supports_checked"]
+    assert summary["supports_right_when_support_found"] >= summary["supports_right"]
+    assert "recall by stacking" in result.output

@@ -76,7 +76,9 @@ def table(s: dict) -> str:
              f"F1 {s['detection_f1']}",
              f"top-1 accuracy of the matched {s['top1_accuracy']}, ECE {s['ece_top1']}"]
     if s.get("supports_checked"):
-        lines.append(f"supports right {s['supports_right']} ({s['supports_checked']} checked)")
+        lines.append(f"supports right {s['supports_right']} ({s['supports_checked']} checked); "
+                     f"{s['supports_right_when_support_found']} of those whose support was "
+                     f"found ({s['supports_with_support_unfound']} whose support was not)")
     if "ms_per_image_median" in s:
         lines.append(f"ms per image: median {s['ms_per_image_median']}, "
                      f"p90 {s['ms_per_image_p90']}")
@@ -88,6 +90,10 @@ def table(s: dict) -> str:
         lines.append("recall by visible pixels: " + ", ".join(
             f"{b['pixels_from']}-{b['pixels_below'] or ''}: {_f(b['recall'])} of {b['true']}"
             for b in s["recall_by_visible_pixels"]))
+    if s.get("recall_by_stacking"):
+        lines.append("recall by stacking: " + ", ".join(
+            f"{key.replace('_', ' ')} {_f(b['recall'])} of {b['true']}"
+            for key, b in s["recall_by_stacking"].items()))
     return "\n".join(lines)
 
 

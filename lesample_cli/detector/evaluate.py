@@ -5,7 +5,8 @@ A true instance is one with at least ``min_pixels`` visible (what the detector i
 see); a found instance matches a true one at IoU >= 0.5 (mask IoU on renders, box IoU on a
 data set), one to one, best first. Supports are checked on matched instances: the expected
 support is the true one when it is itself seen, else the table or the tote under the stack
-(what cannot be seen cannot be a support).
+(what cannot be seen cannot be a support). A support that is seen but not found is counted
+apart too, so that the geometry's share of the wrong supports shows.
 """
 
 from __future__ import annotations
@@ -61,14 +62,18 @@ def score_render(detector: ImageDetector, scene: Rendered, tally: Tally, use_dep
     classes = detector.catalogue.names
     probs = np.array([d.confidences for d in detections]).reshape(-1, len(classes))
     sizes = np.bincount(truth.ravel(), minlength=len(true_names) + 1)[1:]
-    tally.add(probs, [classes.index(scene.classes[n]) for n in true_names], pairs, list(sizes))
+    holders = set(scene.support.values())
+    tally.add(probs, [classes.index(scene.classes[n]) for n in true_names], pairs, list(sizes),
+              [n in holders for n in true_names])
     to_true = {detections[fi].id: true_names[ti] for fi, ti in pairs}
     seen = set(true_names)
     for fi, ti in pairs:
         d = detections[fi]
         got = d.support if d.support in ("table", "box") else to_true.get(d.support, "?")
+        want = _expected_support(scene, true_names[ti], seen)
         tally.supports_total += 1
-        tally.supports_right += got == _expected_support(scene, true_names[ti], seen)
+        tally.supports_right += got == want
+        tally.supports_unfound += want not in ("table", "box") and want not in to_true.values()
 
 
 def evaluate_renders(detector: ImageDetector, scenes: Iterable[Rendered],

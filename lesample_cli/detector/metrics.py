@@ -87,18 +87,25 @@ class Tally:
     spurious: list[int] = field(default_factory=list)  # top-1 class of each unmatched found one
     supports_right: int = 0
     supports_total: int = 0
+    # of the supports checked, those whose true support is an item seen but not found: no
+    # geometry can name it, so these are the detector's misses, not the geometry's
+    supports_unfound: int = 0
     images: int = 0
     sizes: list[tuple[int, bool]] = field(default_factory=list)  # (visible pixels, found)
+    under: list[tuple[bool, bool]] = field(default_factory=list)  # (another item on it, found)
 
     def add(self, probs: np.ndarray, true: list[int], pairs: list[tuple[int, int]],
-            sizes: list[int] | None = None) -> None:
+            sizes: list[int] | None = None, under: list[bool] | None = None) -> None:
         """One image: the found instances' confidences, the true instances' classes, the
-        matched (found, true) pairs, and the true instances' visible pixels when known."""
+        matched (found, true) pairs, and when known the true instances' visible pixels and
+        whether another item rests on each."""
         self.images += 1
         matched_f = {f for f, _ in pairs}
         matched_t = {t for _, t in pairs}
         if sizes is not None:
             self.sizes += [(int(a), t in matched_t) for t, a in enumerate(sizes)]
+        if under is not None:
+            self.under += [(bool(u), t in matched_t) for t, u in enumerate(under)]
         for f, t in pairs:
             self.true_class.append(true[t])
             self.probs.append(probs[f])
@@ -132,10 +139,14 @@ class Tally:
             "ece_top1": round(ece(conf, correct), 4) if len(y) else None,
             "supports_right": _ratio(self.supports_right, self.supports_total),
             "supports_checked": self.supports_total,
+            "supports_right_when_support_found": _ratio(
+                self.supports_right, self.supports_total - self.supports_unfound),
+            "supports_with_support_unfound": self.supports_unfound,
             "per_class": per_class, "confusion": matrix.tolist(),
             "confusion_axes": list(self.classes) + ["(none)"],
             "reliability": reliability(conf, correct) if len(y) else [],
-            "recall_by_visible_pixels": self.recall_by_size()}
+            "recall_by_visible_pixels": self.recall_by_size(),
+            "recall_by_stacking": self.recall_by_stacking()}
 
     def recall_by_size(self) -> list[dict]:
         """Detection recall of the true instances by how many of their pixels are seen."""
@@ -150,6 +161,17 @@ class Tally:
             hi = SIZE_BINS[b + 1] if b + 1 < len(SIZE_BINS) else None
             out.append({"pixels_from": lo, "pixels_below": hi, "true": int(inside.sum()),
                         "recall": _ratio(int(found[inside].sum()), int(inside.sum()))})
+        return out
+
+
+    def recall_by_stacking(self) -> dict:
+        """Detection recall of the true instances with another item resting on them (the
+        lower items of stacks, seen as a strip below the one on top) and of the rest."""
+        out = {}
+        for key, on in (("under_another_item", True), ("rest", False)):
+            hits = [f for u, f in self.under if u == on]
+            if hits:
+                out[key] = {"true": len(hits), "recall": _ratio(sum(hits), len(hits))}
         return out
 
 
