@@ -3,10 +3,11 @@ were never wrong.
 
 For each held-out scene (the ``test`` stream, as ``bench/detector_accuracy.py``) the object,
 core and vote maps are made from the simulator's true instances (``segment.targets``,
-``segment.centre_offsets``), at the network's output scale (1/4 of the image) and decoded by
+``segment.centre_offsets``), at the network's output scale (1/2 of the image) and decoded by
 the shipped ``segment.instances_from_maps``: connected cores, each object pixel to the
-nearest core of its region, instances whose votes meet joined. For comparison, the cores
-alone (the decoding before votes) at 1/4, 1/2 and full resolution. Scored as the detector
+nearest core of its region, instances whose votes meet joined. For comparison: the same at
+1/4 (the networks trained until 2026-12-15), the cores alone (the decoding before votes) at
+1/4, 1/2 and full resolution, and the votes at full resolution. Scored as the detector
 is (mask IoU 0.5 against every true instance of at least 46 visible pixels). What this
 misses no training of the network can find: a sliver thinner than an output pixel has no
 core of its own and joins its neighbour; without votes, an item seen as two pieces (a can
@@ -25,11 +26,12 @@ from pathlib import Path
 import numpy as np
 
 # (output scale, fewest output pixels of a core, votes joined within this many output pixels
-# or None): the shipped decoding (1/4, 4, votes within segment.JOIN = 5) first, then votes
-# within 2 (the perfect votes' own best); then cores alone: the same 160 image pixels of core
-# at every scale, and a smaller core
-CONFIGS = ((4, 4, 5.0), (4, 4, 2.0), (4, 10, None), (4, 4, None), (2, 40, None),
-           (2, 10, None), (1, 160, None), (1, 40, None))
+# or None): the shipped decoding (segment.DECODING at segment.SCALE_OUT) first, then votes
+# within 4 (the perfect votes' own best); the 1/4 decoding shipped until 2026-12-15 and its
+# perfect votes' best (2); then cores alone: the same 160 image pixels of core at every
+# scale, and a smaller core; and votes at full resolution
+CONFIGS = ((2, 8, 10.0), (2, 8, 4.0), (4, 4, 5.0), (4, 4, 2.0), (4, 10, None), (4, 4, None),
+           (2, 40, None), (2, 10, None), (1, 160, None), (1, 40, None), (1, 16, 8.0))
 
 
 def decode_truth(scene, scale: int, min_core: int, join: float | None) -> np.ndarray:
@@ -43,7 +45,7 @@ def decode_truth(scene, scale: int, min_core: int, join: float | None) -> np.nda
     obj_full[:h - h % 16, :w - w % 16] = inst[:h - h % 16, :w - w % 16] > 0
     offsets = segment.centre_offsets(inst, scale) if join else None
     found = segment.instances_from_maps(maps[0], maps[1], (h, w), obj_full, scale, min_core,
-                                        offsets, join or segment.JOIN)
+                                        offsets, join)
     return _drop_small(found.instances)
 
 
@@ -66,18 +68,21 @@ def main() -> None:
     from lesample.detector.metrics import Tally, mask_iou, match
     from lesample.detector.scenes import scenes
 
-    shipped = (segment.SCALE_OUT, segment.MIN_CORE_VOTES, segment.JOIN)
+    rule = segment.DECODING[segment.SCALE_OUT]
+    shipped = (segment.SCALE_OUT, rule.min_core, rule.join)
 
     tallies = {c: Tally(("item",)) for c in CONFIGS}
     tick = time.perf_counter()
     for scene in scenes("test", args.scenes, args.seed):
         truth, names = _visible_truth(scene)
+        holders = set(scene.support.values())
         sizes = list(np.bincount(truth.ravel(), minlength=len(names) + 1)[1:])
         for config in CONFIGS:
             found = decode_truth(scene, *config)
             n = int(found.max())
             pairs = match(mask_iou(found, truth, n, len(names)))
-            tallies[config].add(np.ones((n, 1)), [0] * len(names), pairs, sizes)
+            tallies[config].add(np.ones((n, 1)), [0] * len(names), pairs, sizes,
+                                [name in holders for name in names])
     results = {"scenes": args.scenes, "seed": args.seed, "configs": []}
     for (scale, min_core, join), tally in tallies.items():
         s = tally.summary()
@@ -85,12 +90,15 @@ def main() -> None:
                "shipped": (scale, min_core, join) == shipped,
                **{k: s[k] for k in ("true_instances", "found_instances", "detection_precision",
                                     "detection_recall", "detection_f1")},
-               "recall_by_visible_pixels": s["recall_by_visible_pixels"]}
+               "recall_by_visible_pixels": s["recall_by_visible_pixels"],
+               "recall_by_stacking": s["recall_by_stacking"]}
         results["configs"].append(row)
         small = ", ".join(f"{b['pixels_from']}+: {b['recall']}" for b in s["recall_by_visible_pixels"])
-        print(f"1/{scale}, core >= {min_core}{f', votes within {join}' if join else ''}: precision {row['detection_precision']}, recall "
-              f"{row['detection_recall']}, F1 {row['detection_f1']}  (recall by pixels {small})",
-              flush=True)
+        under = s["recall_by_stacking"].get("under_another_item", {}).get("recall")
+        votes = f", votes within {join}" if join else ""
+        print(f"1/{scale}, core >= {min_core}{votes}: precision {row['detection_precision']}, "
+              f"recall {row['detection_recall']}, F1 {row['detection_f1']}  (recall by pixels "
+              f"{small}; under another item {under})", flush=True)
     results["wall_seconds"] = round(time.perf_counter() - tick, 1)
     if args.output:
         write_text(args.output, json.dumps(results, indent=2) + "\n")

@@ -279,8 +279,10 @@ def test_a_box_centred_on_a_larger_one_is_not_joined_to_it_by_their_common_centr
     assert segment.instances_from_maps(obj, core, truth.shape, truth > 0, votes=votes).count == 2
 
 
-def test_segmenter_batches_keep_crops_and_targets_aligned():
-    """A crop, its mirror and its noise keep each output pixel over its own 4 x 4 pixels."""
+@pytest.mark.parametrize("k", [2, 4])
+def test_segmenter_batches_keep_crops_and_targets_aligned(k):
+    """A crop, its mirror and its noise keep each output pixel over its own k x k pixels, at
+    both output scales."""
     from types import SimpleNamespace
 
     from lesample.detector import segment, train_seg
@@ -291,14 +293,13 @@ def test_segmenter_batches_keep_crops_and_targets_aligned():
     truth[8:40, 4:36] = 1  # an object on the left, on whole output pixels
     rgb = np.zeros((n, h, w, 3), np.uint8)
     rgb[:, truth > 0] = 255
-    target = np.clip(segment.targets(truth) * 255 + 0.5, 0, 255).astype(np.uint8)
-    votes = segment.centre_offsets(truth).astype(np.float16)
+    target = np.clip(segment.targets(truth, k) * 255 + 0.5, 0, 255).astype(np.uint8)
+    votes = segment.centre_offsets(truth, k).astype(np.float16)
     data = SegSet(rgb, np.zeros((n, h, w), np.float16), np.ones(n, bool), np.stack([target] * n),
                   np.stack([votes] * n))
-    cfg = SimpleNamespace(seg_batch=16, seg_crop=48)
+    cfg = SimpleNamespace(seg_batch=16, seg_crop=48, seg_scale=k)
     gen = torch.Generator().manual_seed(0)
     x, y = train_seg._batch(data, cfg, gen, train_seg.noise_bank(cfg, gen))
-    k = segment.SCALE_OUT
     out = 48 // k
     assert x.shape == (16, 5, 48, 48) and y.shape == (16, 4, out, out)
     bright = x[:, 0].reshape(16, out, k, out, k).mean(dim=(2, 4)) > 0
@@ -308,9 +309,10 @@ def test_segmenter_batches_keep_crops_and_targets_aligned():
     for j in range(16):
         on = y[j, 0] > 0.5
         if on.any():
-            at = (cols + y[j, 3] * segment.VOTE_NORM)[on]
+            at = (cols + y[j, 3] * segment.vote_norm(k))[on]
             assert torch.allclose(at, at[0].expand_as(at))
-    assert segment.SegNet(8)(x[:2]).shape == (2, 4, out, out)  # full resolution in, 1/k out
+    # full resolution in, 1/k out
+    assert segment.SegNet(8, scale=k)(x[:2]).shape == (2, 4, out, out)
 
 
 def test_the_segmenter_folds_the_image_inside_its_first_convolution():
@@ -366,7 +368,7 @@ def test_the_mirrored_look_turns_its_votes_back_and_older_weights_decode_without
     assert np.allclose(mirrored.votes[1], (single.votes[1] - flipped) / 2, atol=1e-5)
     assert np.allclose(mirrored.votes[0], (single.votes[0] + single.votes[0][:, ::-1]) / 2, atol=1e-5)
 
-    old = segment.SegNet(8, outputs=2)
+    old = segment.SegNet(8, outputs=2, scale=4)  # as trained before 2026-12-15
     loaded = _segmenter({"state_dict": old.state_dict(), "width": 8, "input": segment.INPUT},
                         "old.pt")
     maps = loaded.maps(rgb, None)
@@ -386,6 +388,20 @@ def test_recall_is_reported_by_how_much_of_an_instance_is_seen():
     assert (bins[500]["true"], bins[500]["recall"]) == (1, 1.0)
     assert (bins[3000]["true"], bins[3000]["recall"], bins[3000]["pixels_below"]) == (1, 1.0, None)
     assert bins[200]["true"] == 0 and bins[200]["recall"] is None
+
+
+def test_recall_is_reported_apart_for_the_lower_items_of_stacks():
+    from lesample.detector.metrics import Tally
+
+    tally = Tally(("a", "b"))
+    probs = np.array([[0.9, 0.1], [0.2, 0.8]])
+    # true 0 and 2 have items on them; found: 1 and 2
+    tally.add(probs, [0, 1, 0], [(0, 1), (1, 2)], under=[True, False, True])
+    tally.supports_total, tally.supports_right, tally.supports_unfound = 4, 2, 1
+    s = tally.summary()
+    assert s["recall_by_stacking"] == {"under_another_item": {"true": 2, "recall": 0.5},
+                                       "rest": {"true": 1, "recall": 1.0}}
+    assert (s["supports_right"], s["supports_right_when_support_found"]) == (0.5, round(2 / 3, 4))
 
 
 def test_the_table_plane_is_fitted_from_depth_alone():

@@ -96,7 +96,8 @@ class Classifier:
 
             data["segmenter"] = {"state_dict": self.segmenter.net.state_dict(),
                                  "width": self.segmenter.net.width, "input": INPUT,
-                                 "outputs": self.segmenter.net.outputs}
+                                 "outputs": self.segmenter.net.outputs,
+                                 "scale": self.segmenter.net.scale}
         torch.save(data, path if hasattr(path, "write") else str(path))
 
 
@@ -141,7 +142,8 @@ def _segmenter(data: Any, source: str):
                           "full-resolution ones (retrain: lesample train-detector)",
                           source=source)
     try:
-        net = SegNet(int(data["width"]), int(data.get("outputs", 2)))  # 2: no votes (older)
+        # older weights: 2 outputs (no votes), output scale 4
+        net = SegNet(int(data["width"]), int(data.get("outputs", 2)), int(data.get("scale", 4)))
         net.load_state_dict(data["state_dict"])
     except (RuntimeError, KeyError, TypeError, ValueError) as err:
         first = str(err).strip().splitlines()[0][:160]

@@ -57,8 +57,8 @@ class SegSet:
     rgb: np.ndarray  # (N, h, w, 3) uint8
     height: np.ndarray  # (N, h, w) float16, the network's height channel (decimetres)
     has_depth: np.ndarray  # (N,) bool: a table plane was found
-    target: np.ndarray  # (N, 2, h/4, w/4) uint8: object, core depth, times 255
-    votes: np.ndarray  # (N, 2, h/4, w/4) float16: offsets to the centre, output pixels
+    target: np.ndarray  # (N, 2, h/s, w/s) uint8: object, core depth, times 255 (s: scale)
+    votes: np.ndarray  # (N, 2, h/s, w/s) float16: offsets to the centre, output pixels
 
     @staticmethod
     def concat(parts: list["SegSet"]) -> "SegSet":
@@ -66,14 +66,15 @@ class SegSet:
                         for f in ("rgb", "height", "has_depth", "target", "votes")))
 
 
-def seg_sample(frame: Frame) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray, np.ndarray]:
+def seg_sample(frame: Frame, scale: int = segment.SCALE_OUT
+               ) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray, np.ndarray]:
     height = segment.height_map(frame.depth, frame.K)
     h, w = frame.rgb.shape[:2]
     h, w = h - h % 16, w - w % 16  # as the network's input is cropped
     channel = np.zeros((h, w), np.float32) if height is None else \
         segment.height_channel(height[:h, :w])
-    target = np.clip(segment.targets(frame.instances) * 255 + 0.5, 0, 255).astype(np.uint8)
-    votes = segment.centre_offsets(frame.instances).astype(np.float16)
+    target = np.clip(segment.targets(frame.instances, scale) * 255 + 0.5, 0, 255).astype(np.uint8)
+    votes = segment.centre_offsets(frame.instances, scale).astype(np.float16)
     return frame.rgb[:h, :w].copy(), channel.astype(np.float16), height is not None, target, votes
 
 

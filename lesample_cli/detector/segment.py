@@ -2,7 +2,8 @@
 
 A small plain-torch encoder-decoder (``SegNet``) looks at the full-resolution image, each
 2 x 2 block of pixels folded into channels (space to depth), so that its layers run at half
-resolution but see every pixel; it gives, at quarter resolution, four maps per pixel:
+resolution but see every pixel; from its features at quarter resolution it gives, at half
+resolution (``SCALE_OUT``; quarter for the networks trained until 2026-12-15), four maps:
 *object* (any grocery item, as opposed to table, tote, robot, distractors and sky), *core*
 (how deep inside its own instance the pixel lies: the distance to the instance's border
 divided by the instance's largest such distance, so 1 at the centre of every instance, small
@@ -12,8 +13,8 @@ connected cores (``CORE`` and above); every object pixel then joins the nearest 
 own connected object region (a learned split of touching objects, as in the deep watershed
 transform of Bai and Urtasun, 2017), and a region with no core is an instance of its own.
 Instances whose pixels vote for one centre are then one: the pieces of an item that another
-in front cuts apart, the fragments of a core that broke. The quarter-resolution labels are
-carried to full resolution and cut by the full-resolution object map.
+in front cuts apart, the fragments of a core that broke. The labels are carried to full
+resolution and cut by the full-resolution object map.
 
 Depth, when given, enters as each pixel's height above the table plane, fitted by RANSAC on
 the back-projected depth (camera frame, so no camera pose is needed), and a channel saying
@@ -32,7 +33,8 @@ from torch import nn
 
 IN_CHANNELS = 5  # R, G, B, height above the table (decimetres), depth present
 FOLD = 2  # the network folds each FOLD x FOLD block of the image into channels
-SCALE_OUT = 4  # image pixels per output pixel
+SCALE_OUT = 2  # image pixels per output pixel of a network trained now (4 until 2026-12-15)
+SCALES = (2, 4)  # 4: the networks trained before, still read
 INPUT = "full-fold2"  # the input's layout, recorded with the weights (was half-resolution)
 # Chosen on the 120 validation renders with the weights of 2026-12-15 (third session): F1
 # with depth / RGB alone 0.876 / 0.833 as before (MIN_CORE 4, no mirror), 0.886 / 0.850 with
@@ -41,18 +43,47 @@ INPUT = "full-fold2"  # the input's layout, recorded with the weights (was half-
 # doubled), so one CORE serves both.
 CORE = 0.45  # a core pixel lies this deep inside its instance (0 border .. 1 centre)
 OBJECT = 0.5
-MIN_CORE = 10  # output pixels of a core
-MIN_REGION = 4  # output pixels of an object region with no core that is an instance
-VOTE_NORM = 8.0  # output pixels: the network's two vote channels are the offset over this
-# The votes' decoding, chosen on the 120 validation renders with the shipped weights
-# (2026-12-15, fifth session), F1 with depth / RGB alone: cores alone (MIN_CORE) 0.888 /
-# 0.851; with votes JOIN 2: 0.885 / 0.847, 3: 0.889 / 0.850, 4: 0.895 / 0.858, 5: 0.898 /
-# 0.858, 6: 0.900 / 0.856; FRAGMENT 0.3 / 0.5 / 0.8 at JOIN 5: 0.896 / 0.898 / 0.898. With
+MIN_CORE = 160  # image pixels of a core (decoded by cores alone): 10 output pixels at 1/4
+VOTE_NORM_PX = 32.0  # image pixels: the network's vote channels are the offset over this
+# The votes' decoding at 1/4, chosen on the 120 validation renders with the weights of
+# 2026-12-15 (fifth session), F1 with depth / RGB alone: cores alone (MIN_CORE) 0.888 /
+# 0.851; with votes, join 2: 0.885 / 0.847, 3: 0.889 / 0.850, 4: 0.895 / 0.858, 5: 0.898 /
+# 0.858, 6: 0.900 / 0.856; FRAGMENT 0.3 / 0.5 / 0.8 at join 5: 0.896 / 0.898 / 0.898. With
 # perfect maps (bench/detector_ceiling.py) the guard costs nothing and the can in front of
-# a box needs it (tests/test_detector.py).
-JOIN = 5.0  # output pixels between two instances' votes below which they may be one
+# a box needs it (tests/test_detector.py). At 1/2 (sixth session) the same image distance
+# (join 10 = 20 image pixels) and coreless region (16 = 64 image pixels), a core of 32 image
+# pixels (8) against 64: set before the network was scored; on the validation renders 0.901 /
+# 0.867, join 8: 0.900 / 0.870, join 12: 0.905 / 0.854, cores of 4: 0.903 / 0.865.
 FRAGMENT = 0.5  # what may join an instance that votes for its own core: below this share of it
-MIN_CORE_VOTES = 4  # output pixels of a core when votes join the fragments a small core makes
+
+
+@dataclass(frozen=True)
+class Decoding:
+    """How the maps of one output scale become instances, in output pixels."""
+
+    min_core: int  # pixels of a core when votes join the fragments a small core makes
+    join: float  # distance between two instances' votes below which they may be one
+    min_region: int  # pixels of an object region with no core that is an instance
+
+
+DECODING = {4: Decoding(min_core=4, join=5.0, min_region=4),
+            2: Decoding(min_core=8, join=10.0, min_region=16)}
+
+
+def decoding(scale: int) -> Decoding:
+    """``DECODING``'s rule for a network's output scale; for another scale (maps made some
+    other way, as the ceiling benchmark's) the half-resolution rule's image distances and
+    areas in that scale's pixels."""
+    if scale in DECODING:
+        return DECODING[scale]
+    half = DECODING[2]
+    return Decoding(max(1, round(half.min_core * 4 / scale ** 2)), half.join * 2 / scale,
+                    max(1, round(half.min_region * 4 / scale ** 2)))
+
+
+def vote_norm(scale: int) -> float:
+    """Output pixels at ``scale`` that a vote channel's unit stands for."""
+    return VOTE_NORM_PX / scale
 HEIGHT_SCALE = 10.0  # metres -> decimetres
 PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the height map
 MIN_PLANE_SHARE = 0.05  # the table holds at least this share of the seen area
@@ -94,16 +125,22 @@ class FoldedConv(nn.Conv2d):
 
 class SegNet(nn.Module):
     """Input (N, 5, H, W), the image at full resolution, H and W multiples of 16; output
-    (N, 2, H/4, W/4) logits: object, core. Each 2 x 2 block of pixels is seen as 20 channels
-    (``FoldedConv``: a 1-pixel seam between two items is still there, where an average would
-    blur it), then an encoder to 1/16 of the image and a light top-down path back to 1/4
-    (feature-pyramid style: the coarse features upsampled and added to a 1x1 projection of
-    the finer ones)."""
+    (N, outputs, H/scale, W/scale) logits: object, core, and the two votes. Each 2 x 2 block
+    of pixels is seen as 20 channels (``FoldedConv``: a 1-pixel seam between two items is
+    still there, where an average would blur it), then an encoder to 1/16 of the image and a
+    light top-down path back to 1/4 (feature-pyramid style: the coarse features upsampled
+    and added to a 1x1 projection of the finer ones). At ``scale`` 2 the head gives each
+    1/4 pixel's four 1/2 pixels from its features (a sub-pixel convolution, Shi et al.,
+    2016): the strip of a box that shows under the one on top, a few image pixels high, gets
+    output pixels of its own at almost no cost."""
 
-    def __init__(self, width: int = 12, outputs: int = 4):
+    def __init__(self, width: int = 12, outputs: int = 4, scale: int = SCALE_OUT):
         super().__init__()
+        if scale not in SCALES:
+            raise ValueError(f"output scale {scale}: expected one of {SCALES}")
         w = self.width = width
         self.outputs = outputs  # 2: object, core (weights of before 2026-12-15); 4: and votes
+        self.scale = scale
         self.stem = nn.Sequential(_bn_relu(FoldedConv(IN_CHANNELS, w)), _conv(w, w))  # 1/4
         self.down1 = nn.Sequential(_conv(w, 2 * w, 2), _conv(2 * w, 2 * w))  # 1/8
         self.down2 = nn.Sequential(_conv(2 * w, 4 * w, 2), _conv(4 * w, 4 * w))  # 1/16
@@ -111,7 +148,7 @@ class SegNet(nn.Module):
         self.fuse1 = _conv(2 * w, 2 * w)
         self.top1 = nn.Conv2d(2 * w, w, 1)
         self.fuse0 = _conv(w, w)
-        self.head = nn.Conv2d(w, outputs, 1)
+        self.head = nn.Conv2d(w, outputs * (4 // scale) ** 2, 1)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         up = nn.functional.interpolate
@@ -120,7 +157,8 @@ class SegNet(nn.Module):
         s2 = self.down2(s1)
         f1 = self.fuse1(s1 + up(self.top2(s2), scale_factor=2, mode="nearest"))
         f0 = self.fuse0(s0 + up(self.top1(f1), scale_factor=2, mode="nearest"))
-        return self.head(f0)
+        out = self.head(f0)
+        return out if self.scale == 4 else nn.functional.pixel_shuffle(out, 4 // self.scale)
 
 
 def for_inference(net: SegNet) -> SegNet:
@@ -279,22 +317,24 @@ class Segmentation:
 def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int],
                         obj_full: np.ndarray, scale: int = SCALE_OUT,
                         min_core: int | None = None, votes: np.ndarray | None = None,
-                        join: float = JOIN) -> Segmentation:
+                        join: float | None = None) -> Segmentation:
     """Connected cores, each object pixel joined to the nearest core of its own connected
     object region (a region with no core is one instance of its own), at the maps'
     resolution; with ``votes`` (``centre_offsets``' maps), instances whose pixels vote for
     centres less than ``join`` output pixels apart are one. Then carried to ``shape`` and cut
-    by ``obj_full``, the full-resolution object map."""
+    by ``obj_full``, the full-resolution object map. ``min_core`` and ``join`` are in output
+    pixels; by default ``DECODING``'s for ``scale`` (``MIN_CORE`` without votes)."""
+    rule = decoding(scale)
     if min_core is None:
-        min_core = MIN_CORE if votes is None else MIN_CORE_VOTES
-    low, count = label_maps(obj, core, min_core)
+        min_core = round(MIN_CORE / scale ** 2) if votes is None else rule.min_core
+    low, count = label_maps(obj, core, min_core, rule.min_region)
     if votes is not None:
-        low, count = join_by_votes(low, count, votes, core, join)
+        low, count = join_by_votes(low, count, votes, core, rule.join if join is None else join)
     return Segmentation(to_full(low, shape, obj_full, scale), count)
 
 
 def join_by_votes(low: np.ndarray, count: int, votes: np.ndarray, core: np.ndarray,
-                  join: float = JOIN) -> tuple[np.ndarray, int]:
+                  join: float = DECODING[SCALE_OUT].join) -> tuple[np.ndarray, int]:
     """Instances (labels 1..count) whose pixels' votes (pixel plus offset, the median over
     each instance) lie less than ``join`` output pixels apart are one instance: the pieces
     of an item cut apart by another in front of it, and the fragments of one whose core
@@ -327,7 +367,8 @@ def join_by_votes(low: np.ndarray, count: int, votes: np.ndarray, core: np.ndarr
     return relabel[low], int(group.max()) + 1
 
 
-def label_maps(obj: np.ndarray, core: np.ndarray, min_core: int = MIN_CORE) -> tuple[np.ndarray, int]:
+def label_maps(obj: np.ndarray, core: np.ndarray, min_core: int,
+               min_region: int = DECODING[SCALE_OUT].min_region) -> tuple[np.ndarray, int]:
     """The instances at the maps' resolution (``instances_from_maps``): labels 1..count."""
     from scipy import ndimage
 
@@ -342,7 +383,7 @@ def label_maps(obj: np.ndarray, core: np.ndarray, min_core: int = MIN_CORE) -> t
         mine = regions[box] == r
         inside = np.where(mine, seeds[box], 0)
         cores = np.unique(inside[inside > 0])
-        if len(cores) == 0 and mine.sum() < MIN_REGION:
+        if len(cores) == 0 and mine.sum() < min_region:
             continue  # a speck of object with no core: noise
         if len(cores) <= 1:  # one instance: the region (with its core, or none)
             count += 1
@@ -394,9 +435,9 @@ class Segmenter:
 
     @torch.no_grad()
     def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> "Maps":
-        """Object and core probabilities and the votes at quarter resolution, and the object
-        map at full resolution (bilinear), for the image's area that is a multiple of 16
-        pixels. One image runs on one thread (faster than two on a shared machine)."""
+        """Object and core probabilities and the votes at the network's output scale, and
+        the object map at full resolution (bilinear), for the image's area that is a multiple
+        of 16 pixels. One image runs on one thread (faster than two on a shared machine)."""
         x = torch.from_numpy(net_input(rgb, height))[None]
         voting = self.net.outputs == 4  # weights from before the votes have 2 outputs
         layout = torch.channels_last if self.bf16 else torch.contiguous_format
@@ -419,19 +460,22 @@ class Segmenter:
                                          align_corners=False)
         obj_full = np.zeros((h, w), bool)
         obj_full[:hc, :wc] = (full[0, 0] > 0).numpy()
-        votes = (out[0, 2:] * VOTE_NORM).numpy() if voting else None
-        return Maps(prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full, votes)
+        scale = self.net.scale
+        votes = (out[0, 2:] * vote_norm(scale)).numpy() if voting else None
+        return Maps(prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full, votes, scale)
 
     def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:
         m = self.maps(rgb, height)
-        return instances_from_maps(m.obj, m.core, rgb.shape[:2], m.obj_full, votes=m.votes)
+        return instances_from_maps(m.obj, m.core, rgb.shape[:2], m.obj_full, m.scale,
+                                   votes=m.votes)
 
 
 class Maps(NamedTuple):
-    obj: np.ndarray  # (H/4, W/4) probability of an object
-    core: np.ndarray  # (H/4, W/4) core depth, 0 .. 1
+    obj: np.ndarray  # (H/s, W/s) probability of an object, s the output scale
+    core: np.ndarray  # (H/s, W/s) core depth, 0 .. 1
     obj_full: np.ndarray  # (H, W) bool, the object map at full resolution
-    votes: np.ndarray | None  # (2, H/4, W/4) offsets to the centre, output pixels; or None
+    votes: np.ndarray | None  # (2, H/s, W/s) offsets to the centre, output pixels; or None
+    scale: int = SCALE_OUT  # image pixels per output pixel
 
 
 # --- with depth: split an instance whose top faces stand at different heights --------------

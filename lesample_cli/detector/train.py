@@ -19,7 +19,7 @@ import torch
 from torch import nn
 
 from lesample.core.catalogue import default_catalogue
-from lesample.detector import data, scenes
+from lesample.detector import data, scenes, segment
 from lesample.detector.crops import crops
 from lesample.detector.net import Classifier, CropNet, to_tensors
 from lesample.detector.train_seg import train_segmenter
@@ -43,19 +43,20 @@ class TrainConfig:
     seg_batch: int = 16
     seg_crop: int = 224  # the segmenter trains on square crops of the image, pixels
     seg_lr: float = 4e-3
+    seg_scale: int = segment.SCALE_OUT  # image pixels per pixel of the segmenter's maps
 
 
-def _render_chunk(job: tuple[str, int, int, int, int]):
+def _render_chunk(job: tuple[str, int, int, int, int, int]):
     """Crops of every visible item, and the segmenter's samples of the first ``with_seg``
     scenes, from one rendering of scenes ``start .. start + count - 1``."""
-    split, start, count, seed, with_seg = job
+    split, start, count, seed, with_seg, scale = job
     names = default_catalogue().names
     cut, seg = [], []
     for k, scene in enumerate(scenes.scenes(split, count, seed, start)):
         cut += [(c.patch, c.features, names.index(scene.classes[c.name]), c.pixels)
                 for c in crops(scene.frame)]
         if k < with_seg:
-            seg.append(scenes.seg_sample(scene.frame))
+            seg.append(scenes.seg_sample(scene.frame, scale))
     return _dataset(cut), (scenes.seg_set(seg) if seg else None)
 
 
@@ -67,10 +68,12 @@ def _dataset(cut: list[tuple]) -> data.Dataset:
                         np.array(pixels, np.int64))
 
 
-def render(split: str, n_scenes: int, seed: int, workers: int, seg_scenes: int = 0):
+def render(split: str, n_scenes: int, seed: int, workers: int, seg_scenes: int = 0,
+           seg_scale: int = segment.SCALE_OUT):
     """The crops of ``n_scenes`` scenes of ``split`` and the segmenter's set of the first
     ``seg_scenes`` of them (None when 0)."""
-    jobs = [(split, s, min(CHUNK, n_scenes - s), seed, max(0, min(CHUNK, seg_scenes - s)))
+    jobs = [(split, s, min(CHUNK, n_scenes - s), seed, max(0, min(CHUNK, seg_scenes - s)),
+             seg_scale)
             for s in range(0, n_scenes, CHUNK)]
     if workers > 1:
         with multiprocessing.get_context("spawn").Pool(workers) as pool:
@@ -136,7 +139,7 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> Classifier:
     classes = default_catalogue().names
     tick = time.perf_counter()
     train_set, seg_set = render("train", cfg.train_scenes, cfg.seed, cfg.workers,
-                                min(cfg.seg_scenes, cfg.train_scenes))
+                                min(cfg.seg_scenes, cfg.train_scenes), cfg.seg_scale)
     val_set, _ = render("val", cfg.val_scenes, cfg.seed, cfg.workers)
     log(f"rendered {len(train_set.labels)} training and {len(val_set.labels)} validation crops, "
         f"{len(seg_set.height)} segmenter scenes, in {time.perf_counter() - tick:.0f} s")

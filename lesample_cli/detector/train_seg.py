@@ -19,7 +19,7 @@ import torch
 from torch import nn
 
 from lesample.detector.scenes import SegSet
-from lesample.detector.segment import SCALE_OUT, VOTE_NORM, SegNet, Segmenter, native_bf16
+from lesample.detector.segment import SegNet, Segmenter, native_bf16, vote_norm
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
 VOTE_WEIGHT = 0.25  # of the votes' loss (Huber, on object pixels) beside the maps' BCE
@@ -44,7 +44,7 @@ def _batch(data: SegSet, cfg, gen: torch.Generator,
     colour gain per channel, an offset and pixel noise; height scaled by a few percent and
     noise; no depth at all on a share; mirrored on half."""
     n, h, w = data.height.shape
-    b, c, k = cfg.seg_batch, cfg.seg_crop, SCALE_OUT  # a crop starts on an output pixel
+    b, c, k = cfg.seg_batch, cfg.seg_crop, cfg.seg_scale  # a crop starts on an output pixel
     idx = torch.randint(0, n, (b,), generator=gen).numpy()
     ys = (torch.randint(0, (h - c) // k + 1, (b,), generator=gen) * k).numpy()
     xs = (torch.randint(0, (w - c) // k + 1, (b,), generator=gen) * k).numpy()
@@ -75,7 +75,7 @@ def _batch(data: SegSet, cfg, gen: torch.Generator,
     votes[flip] = votes[flip].flip(3)
     votes[flip, 1] *= -1  # mirrored, a vote to the right points left
     # (B, 5, c, c) viewed over channels-last memory; (B, 4, c/k, c/k): object, core, votes
-    return inp.permute(0, 3, 1, 2), torch.cat([tgt, votes / VOTE_NORM], 1)
+    return inp.permute(0, 3, 1, 2), torch.cat([tgt, votes / vote_norm(k)], 1)
 
 
 def seg_loss(out: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
@@ -100,7 +100,7 @@ def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
     gen = torch.Generator().manual_seed(cfg.seed + 1)
     bf16 = native_bf16()
     layout = torch.channels_last
-    net = SegNet(cfg.seg_width).to(memory_format=layout)
+    net = SegNet(cfg.seg_width, scale=cfg.seg_scale).to(memory_format=layout)
     bank = noise_bank(cfg, gen)
     opt = torch.optim.AdamW(net.parameters(), lr=cfg.seg_lr, weight_decay=1e-4)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, cfg.seg_lr, total_steps=max(cfg.seg_steps, 1))
@@ -121,7 +121,8 @@ def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
                 f"{running / max(1, cfg.seg_steps // 10):.4f} ({time.perf_counter() - tick:.0f} s)")
             running = 0.0
     meta = {"seg_scenes": int(len(data.height)), "seg_steps": cfg.seg_steps,
-            "seg_width": cfg.seg_width, "seg_batch": cfg.seg_batch, "seg_crop": cfg.seg_crop,
+            "seg_width": cfg.seg_width, "seg_scale": cfg.seg_scale, "seg_batch": cfg.seg_batch,
+            "seg_crop": cfg.seg_crop,
             "seg_seconds": round(time.perf_counter() - tick, 1),
             "seg_precision": "bfloat16 autocast" if bf16 else "float32"}
     return Segmenter(net.to(memory_format=torch.contiguous_format).eval(), meta)
