@@ -34,18 +34,25 @@ CONFIGS = ((2, 8, 10.0), (2, 8, 4.0), (4, 4, 5.0), (4, 4, 2.0), (4, 10, None), (
            (2, 40, None), (2, 10, None), (1, 160, None), (1, 40, None), (1, 16, 8.0))
 
 
-def decode_truth(scene, scale: int, min_core: int, join: float | None) -> np.ndarray:
+def perfect_maps(scene, scale: int) -> tuple[np.ndarray, np.ndarray]:
+    """The object and core maps and the votes the network would give if never wrong."""
+    from lesample.detector import segment
+
+    inst = scene.frame.instances
+    return segment.targets(inst, scale), segment.centre_offsets(inst, scale)
+
+
+def decode_truth(scene, maps, scale: int, min_core: int, join: float | None) -> np.ndarray:
     from lesample.detector import segment
     from lesample.detector.model import _drop_small
 
     inst = scene.frame.instances
     h, w = inst.shape
-    maps = segment.targets(inst, scale)
+    (obj, core), offsets = maps
     obj_full = np.zeros((h, w), bool)
     obj_full[:h - h % 16, :w - w % 16] = inst[:h - h % 16, :w - w % 16] > 0
-    offsets = segment.centre_offsets(inst, scale) if join else None
-    found = segment.instances_from_maps(maps[0], maps[1], (h, w), obj_full, scale, min_core,
-                                        offsets, join)
+    found = segment.instances_from_maps(obj, core, (h, w), obj_full, scale, min_core,
+                                        offsets if join else None, join)
     return _drop_small(found.instances)
 
 
@@ -77,8 +84,9 @@ def main() -> None:
         truth, names = _visible_truth(scene)
         holders = set(scene.support.values())
         sizes = list(np.bincount(truth.ravel(), minlength=len(names) + 1)[1:])
+        maps = {scale: perfect_maps(scene, scale) for scale in {c[0] for c in CONFIGS}}
         for config in CONFIGS:
-            found = decode_truth(scene, *config)
+            found = decode_truth(scene, maps[config[0]], *config)
             n = int(found.max())
             pairs = match(mask_iou(found, truth, n, len(names)))
             tallies[config].add(np.ones((n, 1)), [0] * len(names), pairs, sizes,

@@ -66,14 +66,14 @@ def score_render(detector: ImageDetector, scene: Rendered, tally: Tally, use_dep
     tally.add(probs, [classes.index(scene.classes[n]) for n in true_names], pairs, list(sizes),
               [n in holders for n in true_names])
     to_true = {detections[fi].id: true_names[ti] for fi, ti in pairs}
-    seen = set(true_names)
+    seen, found_true = set(true_names), set(to_true.values())
     for fi, ti in pairs:
         d = detections[fi]
         got = d.support if d.support in ("table", "box") else to_true.get(d.support, "?")
         want = _expected_support(scene, true_names[ti], seen)
         tally.supports_total += 1
         tally.supports_right += got == want
-        tally.supports_unfound += want not in ("table", "box") and want not in to_true.values()
+        tally.supports_unfound += want not in ("table", "box") and want not in found_true
 
 
 def evaluate_renders(detector: ImageDetector, scenes: Iterable[Rendered],

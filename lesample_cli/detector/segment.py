@@ -34,7 +34,6 @@ from torch import nn
 IN_CHANNELS = 5  # R, G, B, height above the table (decimetres), depth present
 FOLD = 2  # the network folds each FOLD x FOLD block of the image into channels
 SCALE_OUT = 2  # image pixels per output pixel of a network trained now (4 until 2026-12-15)
-SCALES = (2, 4)  # 4: the networks trained before, still read
 INPUT = "full-fold2"  # the input's layout, recorded with the weights (was half-resolution)
 # Chosen on the 120 validation renders with the weights of 2026-12-15 (third session): F1
 # with depth / RGB alone 0.876 / 0.833 as before (MIN_CORE 4, no mirror), 0.886 / 0.850 with
@@ -55,6 +54,9 @@ VOTE_NORM_PX = 32.0  # image pixels: the network's vote channels are the offset 
 # pixels (8) against 64: set before the network was scored; on the validation renders 0.901 /
 # 0.867, join 8: 0.900 / 0.870, join 12: 0.905 / 0.854, cores of 4: 0.903 / 0.865.
 FRAGMENT = 0.5  # what may join an instance that votes for its own core: below this share of it
+HEIGHT_SCALE = 10.0  # metres -> decimetres
+PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the height map
+MIN_PLANE_SHARE = 0.05  # the table holds at least this share of the seen area
 
 
 @dataclass(frozen=True)
@@ -84,9 +86,6 @@ def decoding(scale: int) -> Decoding:
 def vote_norm(scale: int) -> float:
     """Output pixels at ``scale`` that a vote channel's unit stands for."""
     return VOTE_NORM_PX / scale
-HEIGHT_SCALE = 10.0  # metres -> decimetres
-PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the height map
-MIN_PLANE_SHARE = 0.05  # the table holds at least this share of the seen area
 
 
 def _conv(cin: int, cout: int, stride: int = 1) -> nn.Sequential:
@@ -136,8 +135,8 @@ class SegNet(nn.Module):
 
     def __init__(self, width: int = 12, outputs: int = 4, scale: int = SCALE_OUT):
         super().__init__()
-        if scale not in SCALES:
-            raise ValueError(f"output scale {scale}: expected one of {SCALES}")
+        if scale not in DECODING:  # 2, or 4: the networks trained before, still read
+            raise ValueError(f"output scale {scale}: expected one of {tuple(DECODING)}")
         w = self.width = width
         self.outputs = outputs  # 2: object, core (weights of before 2026-12-15); 4: and votes
         self.scale = scale
@@ -475,7 +474,7 @@ class Maps(NamedTuple):
     core: np.ndarray  # (H/s, W/s) core depth, 0 .. 1
     obj_full: np.ndarray  # (H, W) bool, the object map at full resolution
     votes: np.ndarray | None  # (2, H/s, W/s) offsets to the centre, output pixels; or None
-    scale: int = SCALE_OUT  # image pixels per output pixel
+    scale: int  # image pixels per output pixel
 
 
 # --- with depth: split an instance whose top faces stand at different heights --------------
