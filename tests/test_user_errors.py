@@ -492,3 +492,18 @@ def test_a_results_record_with_a_bad_optional_count_is_one_line(made, tmp_path):
     one_line(run_cli("report", path, "--no-figures", "-o", tmp_path / "out2"),
              errors.FORMAT_ERROR, "line 1: result.put_downs")
     assert not (tmp_path / "out2").exists()
+
+
+def test_an_output_folder_that_is_a_file_is_refused_before_the_work(made, tmp_path):
+    """evaluate-detector -o FILE had scored every render and then failed ('File exists');
+    the folder is judged first now, as report's is, and a folder given for --weights is
+    named as a folder."""
+    a_file = tmp_path / "a_file"
+    a_file.write_text("mine\n")
+    one_line(run_cli("evaluate-detector", "--scenes", "1", "-o", a_file),
+             errors.FILE_ERROR, str(a_file), "is a file, expected a folder")
+    one_line(run_cli("report", made / "results.jsonl", "-o", a_file),
+             errors.FILE_ERROR, str(a_file), "is a file, expected a folder")
+    assert a_file.read_text() == "mine\n"
+    one_line(run_cli("evaluate-detector", "--scenes", "1", "--weights", tmp_path),
+             errors.FILE_ERROR, str(tmp_path), "is a folder, expected a weights file")

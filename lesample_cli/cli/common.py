@@ -12,7 +12,7 @@ from typing import Iterator
 import click
 
 from lesample.core.entropy import NOISE_MODELS
-from lesample.errors import FormatError
+from lesample.errors import FileError, FormatError
 from lesample.fileio import STDIO, check_output, read_text
 from lesample.loop.perception import DETECTORS
 from lesample.loop.world import SIMULATORS, simulator_options
@@ -67,6 +67,29 @@ class OutputPath(click.ParamType):
 
 
 OUTPUT = OutputPath()
+
+
+class OutputFolder(click.ParamType):
+    """An output folder, judged before any work starts: ``-`` or a path that is a file (or
+    under one) is a file error (exit 30) naming it. ``probe`` is a file the command writes
+    there, checked as an output file."""
+
+    name = "folder"
+
+    def __init__(self, probe: str):
+        self.probe = probe
+
+    def convert(self, value, param, ctx):
+        if value is None:
+            return value
+        if value == "":
+            raise FileError("empty folder name", source="''")
+        if value == STDIO:  # '-' is stdout everywhere else: never a folder called '-'
+            raise FileError("writes a folder, not stdout", source=STDIO)
+        if os.path.exists(value) and not os.path.isdir(value):
+            raise FileError("is a file, expected a folder", source=value)
+        check_output(Path(value) / self.probe)
+        return value
 
 
 class ListOf(click.ParamType):

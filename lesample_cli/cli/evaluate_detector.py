@@ -6,7 +6,7 @@ import json
 
 import click
 
-from lesample.cli.common import EXIT_CODES_EPILOG
+from lesample.cli.common import EXIT_CODES_EPILOG, OutputFolder
 
 
 @click.command("evaluate-detector", epilog=EXIT_CODES_EPILOG)
@@ -25,7 +25,7 @@ from lesample.cli.common import EXIT_CODES_EPILOG
 @click.option("--rgb-only", is_flag=True, help="Score renders from RGB alone (no depth).")
 @click.option("--weights", default=None, help="Detector weights (default: the shipped ones).")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the test renders.")
-@click.option("-o", "--output", default=None,
+@click.option("-o", "--output", type=OutputFolder("results.json"), default=None,
               help="Folder for results.json, reliability.png and confusion.png.")
 def evaluate_detector(data: str | None, class_map: str | None, camera_file: str | None,
                       scenes: int, items: int | None, rgb_only: bool, weights: str | None,
@@ -41,7 +41,7 @@ def evaluate_detector(data: str | None, class_map: str | None, camera_file: str 
 
     from lesample.detector import evaluate, metrics
     from lesample.detector.model import ImageDetector
-    from lesample.fileio import write_text
+    from lesample.fileio import write_files
 
     detector = ImageDetector(weights=weights)
     if data is not None:
@@ -62,11 +62,19 @@ def evaluate_detector(data: str | None, class_map: str | None, camera_file: str 
     click.echo(table(summary))
     if output:
         folder = Path(output)
-        folder.mkdir(parents=True, exist_ok=True)
-        write_text(str(folder / "results.json"), json.dumps(summary, indent=2) + "\n")
-        metrics.draw_reliability(summary, folder / "reliability.png")
-        metrics.draw_confusion(summary, folder / "confusion.png")
+        write_files({folder / "results.json": json.dumps(summary, indent=2) + "\n",
+                     folder / "reliability.png": _png(metrics.draw_reliability, summary),
+                     folder / "confusion.png": _png(metrics.draw_confusion, summary)})
         click.echo(f"wrote {folder / 'results.json'}, reliability.png, confusion.png", err=True)
+
+
+def _png(draw, summary: dict) -> bytes:
+    """A figure's PNG bytes, so that the three outputs are written together or not at all."""
+    import io
+
+    buffer = io.BytesIO()
+    draw(summary, buffer)
+    return buffer.getvalue()
 
 
 def table(s: dict) -> str:

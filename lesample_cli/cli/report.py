@@ -6,12 +6,12 @@ from pathlib import Path
 
 import click
 
-from lesample.cli.common import exit_codes
+from lesample.cli.common import OutputFolder, exit_codes
 
 
 @click.command(epilog=exit_codes(31))
 @click.argument("results")
-@click.option("-o", "--output", default="report", show_default=True,
+@click.option("-o", "--output", type=OutputFolder("report.md"), default="report", show_default=True,
               help="Directory for report.md and the PNG figures.")
 @click.option("--command", "command", default=None,
               help="The bench command to quote (default: rebuilt from the records).")
@@ -23,19 +23,13 @@ def report(results: str, output: str, command: str | None, no_figures: bool) -> 
     \b
     Example:  lesample report results/symbolic.jsonl -o results/report
     """
-    from lesample.errors import FileError, FormatError
+    from lesample.errors import FormatError
     from lesample.experiment.results import ResultsFile
-    from lesample.fileio import check_output, write_files
+    from lesample.fileio import write_files
     from lesample.report.document import document
     from lesample.report.tables import rows
 
-    if not output:
-        raise FileError("empty folder name", source="''")
-    if output == "-":  # '-' is stdout everywhere else: never a folder called '-'
-        raise FileError("report writes a folder (report.md and figures), not stdout",
-                        source="-")
     out = Path(output)
-    check_output(out / "report.md")
     results_file = ResultsFile(results)
     records = results_file.runs()
     if not rows(records):

@@ -7,7 +7,6 @@ IoU), detection precision and recall per class, the confusion of the matched, an
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -179,7 +178,7 @@ def _ratio(a: int, b: int) -> float | None:
     return round(a / b, 4) if b else None
 
 
-def draw_reliability(summary: dict, path: Path, title: str = "") -> None:
+def draw_reliability(summary: dict, path, title: str = "") -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -205,7 +204,7 @@ def draw_reliability(summary: dict, path: Path, title: str = "") -> None:
     plt.close(fig)
 
 
-def draw_confusion(summary: dict, path: Path) -> None:
+def draw_confusion(summary: dict, path) -> None:
     """Rows: true class (last: spurious finds), columns: predicted (last: missed)."""
     import matplotlib
 

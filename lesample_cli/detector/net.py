@@ -106,6 +106,8 @@ def load_classifier(path: str | Path | None = None,
     """Read a weights file (the shipped one when ``path`` is None); FileError / FormatError
     name the file when it is missing, not a weights file, or does not fit the catalogue."""
     source = str(path or SHIPPED_WEIGHTS)
+    if Path(source).is_dir():
+        raise FileError("is a folder, expected a weights file (.pt)", source=source)
     if not Path(source).is_file():
         raise FileError("no such weights file", source=source)
     try:
