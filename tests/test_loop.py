@@ -356,3 +356,40 @@ def test_a_light_item_refused_on_an_item_is_refused_on_the_stack_that_item_tops(
     graph = SceneGraph({"h": "box", "l": "h", "m": "table", "k": "box"}, {"h": 2, "k": 3}, 4)
     names = sas.operator_names(graph, ["(pack-light m l)", "(pack-light m h)", "(pack-heavy h slot1)"])
     assert names == {"pack-light m @2", "pack-heavy h slot1"}  # h tops no stack: l is on it
+
+
+def test_a_method_going_in_circles_ends_the_episode(catalogue):
+    """Every action succeeds, but the method only picks a box and puts it down again (as
+    DESPOT once did 240 times, until the timeout): the episode stops when the belief has
+    come back to the same state MAX_RETURNS times."""
+    from lesample.domains.grocery import Action
+    from lesample.loop.episode import MAX_RETURNS, Episode, PerceptionSettings
+    from lesample.methods.base import Decision
+    from lesample.sim.symbolic import SymbolicWorld
+    from lesample.sim.synthetic import SyntheticDetector
+
+    class Dithering:
+        name = "dithering"
+
+        def decide(self, belief):
+            held = [o for o, s in belief.graph.support.items() if s == "hand"]
+            if held:
+                return Decision(None, [Action("put-down", (held[0],))])
+            clear = sorted(o for o in belief.ids() if belief.graph.is_clear(o))
+            return Decision(None, [Action("pick", (clear[0],))])
+
+        def update(self, belief, action, observation):
+            pass
+
+    method = Dithering()
+    episode = Episode(SymbolicWorld(load_scene("s1")), SyntheticDetector(catalogue), method,
+                      catalogue, PerceptionSettings(0.1, "smooth", 0, 4))
+    result = episode.run(lambda: 0)
+    assert result.stop_reason.startswith(
+        f"stuck: the actions brought the belief back to the same state {MAX_RETURNS} times")
+    assert not result.success and not result.timed_out and result.failed_actions == 0
+    # the first put-down uncovers another box, which is then picked and put down again:
+    # the belief holding it returns once per pick, MAX_RETURNS picks of it and no more
+    actions = [t["action"] for t in result.trace]
+    assert actions[-1].startswith("(pick") and actions.count(actions[-1]) == MAX_RETURNS
+    assert result.actions == len(actions) <= 2 * MAX_RETURNS + 1

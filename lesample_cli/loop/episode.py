@@ -36,6 +36,10 @@ from lesample.loop.world import Executor, Observation
 
 Event = Callable[[str, dict[str, Any]], None]
 RECOVERIES = ("hold", "put-back")
+# a belief the actions bring back this many times (every action succeeding: the "failed
+# twice" stop never fires) is a method going in circles: DESPOT once picked and put down
+# the same box 240 times until the timeout (docs/experiment.md)
+MAX_RETURNS = 5
 
 
 @dataclass
@@ -136,6 +140,8 @@ class Episode:
         self._failed: set[tuple[str, str, str]] = set()  # (action, failure, world's graph)
         self._repeated = False
         self._unexplained = False  # the last action, a pick, failed on an object held clear
+        self._visits: dict[tuple, int] = {}  # beliefs after successful actions, how often
+        self._returns = 0  # the most visits of one of them
         self.emit: Event = on_event or (lambda kind, data: None)
         self.result = EpisodeResult()
         self._looks = 0
@@ -179,7 +185,18 @@ class Episode:
             return f"stuck: {self._failures_in_row} {what} in a row ({self._last_failure})"
         if self._repeated:
             return f"stuck: the same action failed the same way twice ({self._last_failure})"
+        if self._returns >= MAX_RETURNS:
+            return (f"stuck: the actions brought the belief back to the same state "
+                    f"{self._returns} times (the method goes in circles)")
         return None
+
+    def _visited(self, belief: Belief) -> None:
+        """Count ``belief``'s state (where each object is, what is known of its class)."""
+        g = belief.graph
+        key = (tuple(sorted(g.support.items())), tuple(sorted(g.slot.items())),
+               tuple(sorted((o.id, o.probs) for o in belief.objects)))
+        self._visits[key] = self._visits.get(key, 0) + 1
+        self._returns = max(self._returns, self._visits[key])
 
     def _observe(self, belief: Belief, obs: Observation) -> Belief:
         r = self.result
@@ -336,6 +353,7 @@ class Episode:
                                  "belief": belief})
             if action.name == "put-down":
                 r.put_downs += 1
+            self._visited(belief)
             if not valid:
                 r.mistakes += 1
                 if self.recovery == "put-back":
