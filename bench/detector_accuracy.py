@@ -44,8 +44,7 @@ def run(detector, split_scenes, label: str) -> dict:
 def _headline(s: dict) -> dict:
     keys = ("true_instances", "detection_precision", "detection_recall", "detection_f1",
             "top1_accuracy", "ece_top1", "supports_right", "supports_right_when_support_found",
-            "ms_per_image_median",
-            "ms_per_image_p90", "items_per_scene_mean")
+            "ms_per_image_median", "ms_per_image_p90", "items_per_scene_mean")
     return {k: s.get(k) for k in keys}
 
 
@@ -68,6 +67,7 @@ def main() -> None:
     from lesample.detector.metrics import draw_confusion, draw_reliability
     from lesample.detector.model import ImageDetector
     from lesample.detector.scenes import scenes
+    from lesample.fileio import write_files
 
     torch.set_num_threads(args.threads)
     detector = ImageDetector(weights=args.weights)
@@ -82,11 +82,11 @@ def main() -> None:
         results["dense"] = run(detector, dense, "dense")
     results["wall_seconds"] = round(time.perf_counter() - tick, 1)
     out = Path(args.output)
-    out.mkdir(parents=True, exist_ok=True)
+    figures = {}
     for mode in MODES:
-        draw_reliability(results["held_out"][mode], out / f"reliability_{mode}.png", mode)
-        draw_confusion(results["held_out"][mode], out / f"confusion_{mode}.png")
-    (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
+        figures[out / f"reliability_{mode}.png"] = draw_reliability(results["held_out"][mode], mode)
+        figures[out / f"confusion_{mode}.png"] = draw_confusion(results["held_out"][mode])
+    write_files({**figures, out / "results.json": json.dumps(results, indent=2) + "\n"})
 
 
 if __name__ == "__main__":

@@ -63,18 +63,9 @@ def evaluate_detector(data: str | None, class_map: str | None, camera_file: str 
     if output:
         folder = Path(output)
         write_files({folder / "results.json": json.dumps(summary, indent=2) + "\n",
-                     folder / "reliability.png": _png(metrics.draw_reliability, summary),
-                     folder / "confusion.png": _png(metrics.draw_confusion, summary)})
+                     folder / "reliability.png": metrics.draw_reliability(summary),
+                     folder / "confusion.png": metrics.draw_confusion(summary)})
         click.echo(f"wrote {folder / 'results.json'}, reliability.png, confusion.png", err=True)
-
-
-def _png(draw, summary: dict) -> bytes:
-    """A figure's PNG bytes, so that the three outputs are written together or not at all."""
-    import io
-
-    buffer = io.BytesIO()
-    draw(summary, buffer)
-    return buffer.getvalue()
 
 
 def table(s: dict) -> str:

@@ -11,8 +11,8 @@ from lesample.cli.common import OutputFolder, exit_codes
 
 @click.command(epilog=exit_codes(31))
 @click.argument("results")
-@click.option("-o", "--output", type=OutputFolder("report.md"), default="report", show_default=True,
-              help="Directory for report.md and the PNG figures.")
+@click.option("-o", "--output", type=OutputFolder("report.md"), default="report",
+              show_default=True, help="Directory for report.md and the PNG figures.")
 @click.option("--command", "command", default=None,
               help="The bench command to quote (default: rebuilt from the records).")
 @click.option("--no-figures", is_flag=True, help="Only the Markdown tables.")

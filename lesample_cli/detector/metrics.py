@@ -162,7 +162,6 @@ class Tally:
                         "recall": _ratio(int(found[inside].sum()), int(inside.sum()))})
         return out
 
-
     def recall_by_stacking(self) -> dict:
         """Detection recall of the true instances with another item resting on them (the
         lower items of stacks, seen as a strip below the one on top) and of the rest."""
@@ -178,12 +177,27 @@ def _ratio(a: int, b: int) -> float | None:
     return round(a / b, 4) if b else None
 
 
-def draw_reliability(summary: dict, path, title: str = "") -> None:
+def _pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    return plt
 
+
+def _png(fig) -> bytes:
+    """The figure as PNG bytes (closed): the caller writes its files together."""
+    import io
+
+    blob = io.BytesIO()
+    fig.savefig(blob, dpi=100, format="png")
+    _pyplot().close(fig)
+    return blob.getvalue()
+
+
+def draw_reliability(summary: dict, title: str = "") -> bytes:
+    """The reliability diagram of the top-1 confidence, as PNG bytes."""
+    plt = _pyplot()
     bins = summary["reliability"]
     fig, ax = plt.subplots(figsize=(4.5, 4.5))
     ax.plot([0, 1], [0, 1], "--", color="grey", label="perfect calibration")
@@ -200,17 +214,13 @@ def draw_reliability(summary: dict, path, title: str = "") -> None:
     ax.set_title(f"{title} ECE {summary['ece_top1']}")
     ax.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    return _png(fig)
 
 
-def draw_confusion(summary: dict, path) -> None:
-    """Rows: true class (last: spurious finds), columns: predicted (last: missed)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+def draw_confusion(summary: dict) -> bytes:
+    """The confusion matrix as PNG bytes. Rows: true class (last: spurious finds), columns:
+    predicted (last: missed)."""
+    plt = _pyplot()
     m = np.array(summary["confusion"])
     names = summary["confusion_axes"]
     share = m / np.maximum(m.sum(axis=1, keepdims=True), 1)
@@ -225,5 +235,4 @@ def draw_confusion(summary: dict, path) -> None:
     ax.set_xlabel("predicted (last: missed)")
     ax.set_ylabel("true (last: spurious find)")
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    return _png(fig)
