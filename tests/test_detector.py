@@ -301,7 +301,7 @@ def test_segmenter_batches_keep_crops_and_targets_aligned(k):
     gen = torch.Generator().manual_seed(0)
     x, y = train_seg._batch(data, cfg, gen, train_seg.noise_bank(cfg, gen))
     out = 48 // k
-    assert x.shape == (16, 5, 48, 48) and y.shape == (16, 4, out, out)
+    assert x.shape == (16, 6, 48, 48) and y.shape == (16, 4, out, out)
     bright = x[:, 0].reshape(16, out, k, out, k).mean(dim=(2, 4)) > 0
     assert torch.equal(bright, y[:, 0] > 0.5)
     # mirrored or not, every object pixel of a crop votes for the same (the object's) centre
@@ -313,6 +313,25 @@ def test_segmenter_batches_keep_crops_and_targets_aligned(k):
             assert torch.allclose(at, at[0].expand_as(at))
     # full resolution in, 1/k out
     assert segment.SegNet(8, scale=k)(x[:2]).shape == (2, 4, out, out)
+
+
+def test_the_height_steps_mark_an_occluding_edge_not_a_steep_face():
+    """A jump of 2 cm between two neighbours marks both; a face rising 1.5 cm a pixel,
+    steadily, marks nothing (only a jump twice the rise beside it is a step); a batch of
+    channels gives each its own steps."""
+    from lesample.detector import segment
+
+    flat = np.zeros((6, 8), np.float32)
+    jump = flat.copy()
+    jump[3:] = 0.2  # decimetres: 2 cm higher from row 3 down
+    steps = segment.height_steps(jump)
+    assert steps[2:4].all() and steps[:2].sum() == 0 and steps[4:].sum() == 0
+    ramp = np.tile(0.15 * np.arange(8, dtype=np.float32), (6, 1))  # 1.5 cm a column
+    assert segment.height_steps(ramp).sum() == 0
+    both = segment.height_steps(np.stack([jump, ramp, flat]))
+    assert np.array_equal(both[0], steps) and both[1:].sum() == 0
+    without = segment.net_input(np.zeros((16, 16, 3), np.uint8), np.full((16, 16), 0.02), 5)
+    assert without.shape == (5, 16, 16)  # the input of the networks trained before the steps
 
 
 def test_the_segmenter_folds_the_image_inside_its_first_convolution():
@@ -337,9 +356,9 @@ def test_the_inference_form_of_the_segmenter_computes_the_same_maps():
     net.train()
     with torch.no_grad():  # running statistics other than the initial ones
         for _ in range(3):
-            net(torch.randn(2, 5, 64, 96) * 2 + 0.5)
+            net(torch.randn(2, segment.IN_CHANNELS, 64, 96) * 2 + 0.5)
     net.eval()
-    x = torch.randn(2, 5, 64, 96)
+    x = torch.randn(2, segment.IN_CHANNELS, 64, 96)
     fast = segment.for_inference(net)
     with torch.no_grad():
         slow, quick = net(x), fast(x)
@@ -368,7 +387,7 @@ def test_the_mirrored_look_turns_its_votes_back_and_older_weights_decode_without
     assert np.allclose(mirrored.votes[1], (single.votes[1] - flipped) / 2, atol=1e-5)
     assert np.allclose(mirrored.votes[0], (single.votes[0] + single.votes[0][:, ::-1]) / 2, atol=1e-5)
 
-    old = segment.SegNet(8, outputs=2, scale=4)  # as trained before 2026-12-15
+    old = segment.SegNet(8, outputs=2, scale=4, inputs=5)  # as trained before 2026-12-15
     loaded = _segmenter({"state_dict": old.state_dict(), "width": 8, "input": segment.INPUT},
                         "old.pt")
     maps = loaded.maps(rgb, None)

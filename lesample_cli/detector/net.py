@@ -97,7 +97,8 @@ class Classifier:
             data["segmenter"] = {"state_dict": self.segmenter.net.state_dict(),
                                  "width": self.segmenter.net.width, "input": INPUT,
                                  "outputs": self.segmenter.net.outputs,
-                                 "scale": self.segmenter.net.scale}
+                                 "scale": self.segmenter.net.scale,
+                                 "inputs": self.segmenter.net.inputs}
         torch.save(data, path if hasattr(path, "write") else str(path))
 
 
@@ -144,8 +145,9 @@ def _segmenter(data: Any, source: str):
                           "full-resolution ones (retrain: lesample train-detector)",
                           source=source)
     try:
-        # older weights: 2 outputs (no votes), output scale 4
-        net = SegNet(int(data["width"]), int(data.get("outputs", 2)), int(data.get("scale", 4)))
+        # older weights: 2 outputs (no votes), output scale 4, 5 input channels (no steps)
+        net = SegNet(int(data["width"]), int(data.get("outputs", 2)), int(data.get("scale", 4)),
+                     int(data.get("inputs", 5)))
         net.load_state_dict(data["state_dict"])
     except (RuntimeError, KeyError, TypeError, ValueError) as err:
         first = str(err).strip().splitlines()[0][:160]

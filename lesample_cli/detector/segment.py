@@ -31,7 +31,9 @@ import numpy as np
 import torch
 from torch import nn
 
-IN_CHANNELS = 5  # R, G, B, height above the table (decimetres), depth present
+# R, G, B, height above the table (decimetres), depth present, the height's steps
+# (``height_steps``); networks trained before 2026-12-16 have the first five
+IN_CHANNELS = 6
 FOLD = 2  # the network folds each FOLD x FOLD block of the image into channels
 SCALE_OUT = 2  # image pixels per output pixel of a network trained now (4 until 2026-12-15)
 INPUT = "full-fold2"  # the input's layout, recorded with the weights (was half-resolution)
@@ -55,6 +57,10 @@ VOTE_NORM_PX = 32.0  # image pixels: the network's vote channels are the offset 
 # 0.867, join 8: 0.900 / 0.870, join 12: 0.905 / 0.854, cores of 4: 0.903 / 0.865.
 FRAGMENT = 0.5  # what may join an instance that votes for its own core: below this share of it
 HEIGHT_SCALE = 10.0  # metres -> decimetres
+# A step in the height channel: neighbours this far apart (decimetres: 1 cm) and twice as
+# far as either next pair (a steep face rises steadily; an occluding edge jumps)
+STEP = 0.1
+STEP_RATIO = 2.0
 PLANE_TOL = 0.012  # metres: the tote's floor (8 mm up) counts as table, for the height map
 MIN_PLANE_SHARE = 0.05  # the table holds at least this share of the seen area
 
@@ -123,24 +129,28 @@ class FoldedConv(nn.Conv2d):
 
 
 class SegNet(nn.Module):
-    """Input (N, 5, H, W), the image at full resolution, H and W multiples of 16; output
-    (N, outputs, H/scale, W/scale) logits: object, core, and the two votes. Each 2 x 2 block
-    of pixels is seen as 20 channels (``FoldedConv``: a 1-pixel seam between two items is
-    still there, where an average would blur it), then an encoder to 1/16 of the image and a
-    light top-down path back to 1/4 (feature-pyramid style: the coarse features upsampled
-    and added to a 1x1 projection of the finer ones). At ``scale`` 2 the head gives each
-    1/4 pixel's four 1/2 pixels from its features (a sub-pixel convolution, Shi et al.,
-    2016): the strip of a box that shows under the one on top, a few image pixels high, gets
-    output pixels of its own at almost no cost."""
+    """Input (N, inputs, H, W) (``net_input``), the image at full resolution, H and W
+    multiples of 16; output (N, outputs, H/scale, W/scale) logits: object, core, and the two
+    votes. Each 2 x 2 block of pixels is seen as 4 x inputs channels (``FoldedConv``: a
+    1-pixel seam between two items is still there, where an average would blur it), then an
+    encoder to 1/16 of the image and a light top-down path back to 1/4 (feature-pyramid
+    style: the coarse features upsampled and added to a 1x1 projection of the finer ones).
+    At ``scale`` 2 the head gives each 1/4 pixel's four 1/2 pixels from its features (a
+    sub-pixel convolution, Shi et al., 2016): the strip of a box that shows under the one on
+    top, a few image pixels high, gets output pixels of its own at almost no cost."""
 
-    def __init__(self, width: int = 12, outputs: int = 4, scale: int = SCALE_OUT):
+    def __init__(self, width: int = 12, outputs: int = 4, scale: int = SCALE_OUT,
+                 inputs: int = IN_CHANNELS):
         super().__init__()
         if scale not in DECODING:  # 2, or 4: the networks trained before, still read
             raise ValueError(f"output scale {scale}: expected one of {tuple(DECODING)}")
+        if inputs not in (5, IN_CHANNELS):  # 5: without the height's steps (before 2026-12-16)
+            raise ValueError(f"{inputs} input channels: expected 5 or {IN_CHANNELS}")
         w = self.width = width
         self.outputs = outputs  # 2: object, core (weights of before 2026-12-15); 4: and votes
         self.scale = scale
-        self.stem = nn.Sequential(_bn_relu(FoldedConv(IN_CHANNELS, w)), _conv(w, w))  # 1/4
+        self.inputs = inputs
+        self.stem = nn.Sequential(_bn_relu(FoldedConv(inputs, w)), _conv(w, w))  # 1/4
         self.down1 = nn.Sequential(_conv(w, 2 * w, 2), _conv(2 * w, 2 * w))  # 1/8
         self.down2 = nn.Sequential(_conv(2 * w, 4 * w, 2), _conv(4 * w, 4 * w))  # 1/16
         self.top2 = nn.Conv2d(4 * w, 2 * w, 1)
@@ -240,22 +250,48 @@ def height_map(depth: np.ndarray, K: np.ndarray) -> np.ndarray | None:
     return np.where(ok, height, np.float32(0.0))
 
 
-def net_input(rgb: np.ndarray, height: np.ndarray | None) -> np.ndarray:
-    """(5, H, W) float32 at full resolution: RGB in [-1, 1], height above the table
-    (decimetres, clipped), depth present; cropped to a multiple of 16 pixels."""
+def net_input(rgb: np.ndarray, height: np.ndarray | None,
+              channels: int = IN_CHANNELS) -> np.ndarray:
+    """(channels, H, W) float32 at full resolution: RGB in [-1, 1], height above the table
+    (decimetres, clipped), depth present and (with 6 channels) the height's steps; cropped
+    to a multiple of 16 pixels."""
     h, w = rgb.shape[:2]
     h, w = h - h % 16, w - w % 16
-    out = np.zeros((IN_CHANNELS, h, w), np.float32)
+    out = np.zeros((channels, h, w), np.float32)
     out[:3] = np.moveaxis(rgb[:h, :w], 2, 0).astype(np.float32) / 127.5 - 1.0
     if height is not None:
         out[3] = height_channel(height[:h, :w])
         out[4] = 1.0
+        if channels > 5:
+            out[5] = height_steps(out[3])
     return out
 
 
 def height_channel(height: np.ndarray) -> np.ndarray:
     """The network's height input: metres above the table in decimetres, clipped."""
     return np.clip(height * HEIGHT_SCALE, -0.5, 3.0)
+
+
+def height_steps(channel: np.ndarray) -> np.ndarray:
+    """1 at both pixels of each step in the height channel (``STEP``, down the image or
+    across it; over the last two axes, so a batch at once), else 0: where one surface
+    occludes another, as a box's front edge hides the item it rests on. The network is given
+    these edges: from the height alone it did not find them (short trainings, three seeds:
+    validation F1 with depth 0.856 -> 0.865, the lower items of stacks 0.481 -> 0.499)."""
+    channel = channel.astype(np.float32)
+    steps = np.zeros(channel.shape, np.float32)
+    for axis in (-2, -1):
+        def cut(start, stop=None, axis=axis):  # a slice along this axis
+            return (Ellipsis, slice(start, stop)) + (slice(None),) * (-1 - axis)
+        rise = np.abs(np.diff(channel, axis=axis))
+        pad = [(0, 0)] * channel.ndim
+        pad[axis] = (1, 1)
+        padded = np.pad(rise, pad, mode="edge")
+        step = (rise > STEP) & (rise > STEP_RATIO * np.maximum(padded[cut(None, -2)],
+                                                              padded[cut(2)]))
+        steps[cut(1)] = np.maximum(steps[cut(1)], step)  # the pixel after the step
+        steps[cut(None, -1)] = np.maximum(steps[cut(None, -1)], step)  # and the one before
+    return steps
 
 
 # --- training targets ----------------------------------------------------------------------
@@ -437,7 +473,7 @@ class Segmenter:
         """Object and core probabilities and the votes at the network's output scale, and
         the object map at full resolution (bilinear), for the image's area that is a multiple
         of 16 pixels. One image runs on one thread (faster than two on a shared machine)."""
-        x = torch.from_numpy(net_input(rgb, height))[None]
+        x = torch.from_numpy(net_input(rgb, height, self.net.inputs))[None]
         voting = self.net.outputs == 4  # weights from before the votes have 2 outputs
         layout = torch.channels_last if self.bf16 else torch.contiguous_format
         threads = torch.get_num_threads()

@@ -19,7 +19,8 @@ import torch
 from torch import nn
 
 from lesample.detector.scenes import SegSet
-from lesample.detector.segment import SegNet, Segmenter, native_bf16, vote_norm
+from lesample.detector.segment import (IN_CHANNELS, SegNet, Segmenter, height_steps,
+                                       native_bf16, vote_norm)
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
 VOTE_WEIGHT = 0.25  # of the votes' loss (Huber, on object pixels) beside the maps' BCE
@@ -40,9 +41,10 @@ def noise_bank(cfg, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
 
 def _batch(data: SegSet, cfg, gen: torch.Generator,
            bank: tuple[torch.Tensor, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
-    """A batch of augmented crops, (B, 5, c, c) in channels-last memory, and their targets:
+    """A batch of augmented crops, (B, 6, c, c) in channels-last memory, and their targets:
     colour gain per channel, an offset and pixel noise; height scaled by a few percent and
-    noise; no depth at all on a share; mirrored on half."""
+    noise (its steps found before, on the clean height); no depth at all on a share;
+    mirrored on half."""
     n, h, w = data.height.shape
     b, c, k = cfg.seg_batch, cfg.seg_crop, cfg.seg_scale  # a crop starts on an output pixel
     idx = torch.randint(0, n, (b,), generator=gen).numpy()
@@ -57,16 +59,18 @@ def _batch(data: SegSet, cfg, gen: torch.Generator,
     cut = list(zip(idx, ys, xs))
     rgb = torch.from_numpy(np.stack([data.rgb[i, y:y + c, x:x + c] for i, y, x in cut])).float()
     rgb.mul_(gain / 127.5).add_(offset - gain)  # (v / 127.5 - 1) * gain + offset
-    hgt = torch.from_numpy(np.stack([data.height[i, y:y + c, x:x + c] for i, y, x in cut])
-                           .astype(np.float32)).mul_(scale)
+    clean = np.stack([data.height[i, y:y + c, x:x + c] for i, y, x in cut]).astype(np.float32)
+    steps = torch.from_numpy(np.stack([height_steps(h) for h in clean]))  # faster than at once
+    hgt = torch.from_numpy(clean).mul_(scale)
     for j, (dy, dx) in enumerate(at):
         rgb[j].add_(bank[0][dy:dy + c, dx:dx + c])
         hgt[j].add_(bank[1][dy:dy + c, dx:dx + c])
-    inp = torch.empty(b, c, c, 5)
+    inp = torch.empty(b, c, c, IN_CHANNELS)
     inp[..., :3] = rgb.clamp_(-1, 1)
     on = depth.float().view(b, 1, 1)
     inp[..., 3] = hgt * on
     inp[..., 4] = on
+    inp[..., 5] = steps * on
     window = [(i, slice(y // k, (y + c) // k), slice(x // k, (x + c) // k)) for i, y, x in cut]
     tgt = torch.from_numpy(np.stack([data.target[i, :, r, s] for i, r, s in window])).float() / 255.0
     votes = torch.from_numpy(np.stack([data.votes[i, :, r, s] for i, r, s in window])).float()
@@ -74,7 +78,7 @@ def _batch(data: SegSet, cfg, gen: torch.Generator,
     tgt[flip] = tgt[flip].flip(3)
     votes[flip] = votes[flip].flip(3)
     votes[flip, 1] *= -1  # mirrored, a vote to the right points left
-    # (B, 5, c, c) viewed over channels-last memory; (B, 4, c/k, c/k): object, core, votes
+    # (B, 6, c, c) viewed over channels-last memory; (B, 4, c/k, c/k): object, core, votes
     return inp.permute(0, 3, 1, 2), torch.cat([tgt, votes / vote_norm(k)], 1)
 
 
