@@ -278,19 +278,19 @@ def height_steps(channel: np.ndarray) -> np.ndarray:
     occludes another, as a box's front edge hides the item it rests on. The network is given
     these edges: from the height alone it did not find them (short trainings, three seeds:
     validation F1 with depth 0.856 -> 0.865, the lower items of stacks 0.481 -> 0.499)."""
-    channel = channel.astype(np.float32)
-    steps = np.zeros(channel.shape, np.float32)
-    for axis in (-2, -1):
-        def cut(start, stop=None, axis=axis):  # a slice along this axis
-            return (Ellipsis, slice(start, stop)) + (slice(None),) * (-1 - axis)
-        rise = np.abs(np.diff(channel, axis=axis))
-        pad = [(0, 0)] * channel.ndim
-        pad[axis] = (1, 1)
-        padded = np.pad(rise, pad, mode="edge")
-        step = (rise > STEP) & (rise > STEP_RATIO * np.maximum(padded[cut(None, -2)],
-                                                              padded[cut(2)]))
-        steps[cut(1)] = np.maximum(steps[cut(1)], step)  # the pixel after the step
-        steps[cut(None, -1)] = np.maximum(steps[cut(None, -1)], step)  # and the one before
+    x = channel.astype(np.float32)
+    return np.maximum(_steps_along_rows(x), _steps_along_rows(x.swapaxes(-1, -2)).swapaxes(-1, -2))
+
+
+def _steps_along_rows(x: np.ndarray) -> np.ndarray:
+    """``height_steps`` across the last axis only."""
+    rise = np.abs(np.diff(x, axis=-1))
+    beside = np.maximum(np.concatenate([rise[..., :1], rise[..., :-1]], -1),  # the pair before
+                        np.concatenate([rise[..., 1:], rise[..., -1:]], -1))  # and after
+    step = (rise > STEP) & (rise > STEP_RATIO * beside)
+    steps = np.zeros(x.shape, np.float32)
+    steps[..., 1:] = step  # the pixel after the step
+    steps[..., :-1] = np.maximum(steps[..., :-1], step)  # and the one before
     return steps
 
 
