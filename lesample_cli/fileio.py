@@ -42,6 +42,17 @@ def _read_error(err: OSError) -> str:
     return f"cannot read: {err.strerror or err}"
 
 
+def require_file(path: str | os.PathLike, what: str) -> None:
+    """A FileError naming ``path`` unless it is a file: "is a folder, expected a {what}" or
+    "no such {what}" (``what``: "image file", "weights file", ...)."""
+    source = str(path)
+    if Path(source).is_dir():
+        article = "an" if what[:1] in "aeiou" else "a"
+        raise FileError(f"is a folder, expected {article} {what}", source=source)
+    if not Path(source).is_file():
+        raise FileError(f"no such {what}", source=source)
+
+
 def read_bytes(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES) -> bytes:
     """The bytes of ``path`` (stdin for ``-``), at most ``limit`` of them."""
     source = display_name(path)

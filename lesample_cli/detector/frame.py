@@ -25,7 +25,7 @@ import numpy as np
 
 from lesample.detector.camera import Frame
 from lesample.errors import FileError, FormatError
-from lesample.fileio import check_header, write_files
+from lesample.fileio import check_header, require_file, write_files
 
 MAX_PIXELS = 4096 * 4096  # the head camera renders far fewer
 FORMAT = "lesample-frame"
@@ -64,8 +64,7 @@ def load_rgb(path: str | os.PathLike) -> np.ndarray:
     from PIL import Image, UnidentifiedImageError
 
     source = str(path)
-    if not Path(source).is_file():
-        raise FileError("no such image file", source=source)
+    require_file(source, "image file")
     try:
         with Image.open(source) as img:
             width, height = img.size  # from the header: nothing decoded yet

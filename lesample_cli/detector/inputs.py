@@ -26,7 +26,8 @@ import numpy as np
 from lesample.detector import camera
 from lesample.detector.camera import Frame
 from lesample.detector.frame import load_frame, load_rgb, sidecar_path
-from lesample.errors import FileError, FormatError
+from lesample.errors import FormatError
+from lesample.fileio import require_file
 
 DEPTH_UNITS = {"mm": 1e-3, "m": 1.0}
 DEFAULT_BOX_SLOTS = 4
@@ -77,8 +78,7 @@ def parse_intrinsics(text: str) -> np.ndarray:
 
 def load_depth(path: str, shape: tuple[int, int], units: str | None = None) -> np.ndarray:
     """Metres, (H, W) float32, NaN where there is no reading."""
-    if not Path(path).is_file():
-        raise FileError("no such depth file", source=path)
+    require_file(path, "depth file")
     suffix = Path(path).suffix.lower()
     if suffix == ".npy":
         raw = _read_npy(path)
@@ -154,8 +154,7 @@ def load_camera(path: str | None, size: tuple[int, int]) -> tuple[np.ndarray, np
 def _read_mapping(path: str) -> dict:
     import yaml
 
-    if not Path(path).is_file():
-        raise FileError("no such camera file", source=path)
+    require_file(path, "camera file")
     try:
         text = Path(path).read_text()
         data = json.loads(text) if path.lower().endswith(".json") else yaml.safe_load(text)

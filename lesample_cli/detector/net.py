@@ -17,8 +17,8 @@ import torch
 from torch import nn
 
 from lesample.detector.crops import CROP, N_FEATURES
-from lesample.errors import FileError, FormatError
-from lesample.fileio import check_header
+from lesample.errors import FormatError
+from lesample.fileio import check_header, require_file
 
 SHIPPED_WEIGHTS = Path(__file__).with_name("weights.pt")
 FORMAT = "lesample-detector"
@@ -107,10 +107,7 @@ def load_classifier(path: str | Path | None = None,
     """Read a weights file (the shipped one when ``path`` is None); FileError / FormatError
     name the file when it is missing, not a weights file, or does not fit the catalogue."""
     source = str(path or SHIPPED_WEIGHTS)
-    if Path(source).is_dir():
-        raise FileError("is a folder, expected a weights file (.pt)", source=source)
-    if not Path(source).is_file():
-        raise FileError("no such weights file", source=source)
+    require_file(source, "weights file")
     try:
         data = torch.load(source, map_location="cpu", weights_only=True)
     except Exception as err:  # torch raises many kinds for a corrupt file
