@@ -130,6 +130,26 @@ def test_training_is_reproducible_from_its_seed():
     assert not all(torch.equal(a, b) for a, b in zip(_state(first), _state(other)))
 
 
+def test_a_segmenter_trained_with_class_maps_saves_loads_and_segments(tmp_path):
+    """``train-detector --class-maps``: one class map per catalogue class beside the four
+    maps, kept by the weights file and used by the decoding."""
+    from lesample.detector.net import load_classifier
+
+    small = dict(train_scenes=6, val_scenes=3, epochs=1, batch=16, workers=1, seg_scenes=6,
+                 seg_steps=4, seg_batch=4, seg_class_maps=True)
+    trained = train(TrainConfig(seed=3, **small), log=lambda _: None)
+    path = tmp_path / "w.pt"
+    trained.save(path)
+    loaded = load_classifier(path, trained.classes)
+    n = len(trained.classes)
+    assert loaded.segmenter.net.outputs == 4 + n and loaded.meta["seg_class_maps"] == n
+    rgb = np.random.default_rng(0).integers(0, 255, (64, 96, 3), dtype=np.uint8)
+    maps = loaded.segmenter.maps(rgb, None)
+    assert maps.classes.shape == (n,) + maps.core.shape
+    assert np.allclose(maps.classes.sum(axis=0), 1.0, atol=1e-4)
+    assert loaded.segmenter.segment(rgb, None).instances.shape == rgb.shape[:2]
+
+
 # --- supports from geometry, on synthetic point clouds -------------------------------------
 
 def _cuboid(name: str, x: float, y: float, size, bottom: float, seen_from: float = 0.0):
@@ -279,6 +299,71 @@ def test_a_box_centred_on_a_larger_one_is_not_joined_to_it_by_their_common_centr
     assert segment.instances_from_maps(obj, core, truth.shape, truth > 0, votes=votes).count == 2
 
 
+def _strip_under_a_box(sure: float):
+    """Maps of a box (class 0) with a strip of another item (class 1) showing under it, the
+    core map running over the strip as a network's does: one core for both."""
+    from lesample.detector import segment
+
+    truth = np.zeros((64, 96), np.int32)
+    truth[8:44, 16:80] = 1  # the box on top
+    truth[44:52, 16:80] = 2  # the lower item's strip, 8 pixels high
+    k = segment.SCALE_OUT
+    obj = (truth[k // 2::k, k // 2::k] > 0).astype(np.float32)
+    core = np.zeros_like(obj)
+    core[12 // k:48 // k, 24 // k:72 // k] = 0.9  # the box's core, over the strip's top
+    classes = np.zeros((8,) + obj.shape, np.float32)
+    lab = truth[k // 2::k, k // 2::k]
+    classes[0][lab == 1] = 1.0
+    classes[1][lab == 2], classes[0][lab == 2] = sure, 1.0 - sure
+    return truth, obj, core, classes
+
+
+def test_the_class_maps_split_off_the_strip_of_an_item_under_another():
+    from lesample.detector import segment
+
+    truth, obj, core, classes = _strip_under_a_box(sure=0.95)
+    assert segment.instances_from_maps(obj, core, truth.shape, truth > 0).count == 1
+    found = segment.instances_from_maps(obj, core, truth.shape, truth > 0, classes=classes)
+    assert found.count == 2
+    for item in (1, 2):
+        labels = np.bincount(found.instances[truth == item])
+        assert labels.argmax() > 0 and labels.max() > 0.9 * (truth == item).sum()
+    assert np.bincount(found.instances[truth == 1]).argmax() != \
+        np.bincount(found.instances[truth == 2]).argmax()
+
+
+def test_class_maps_unsure_of_the_strip_leave_it_with_the_box():
+    from lesample.detector import segment
+
+    truth, obj, core, classes = _strip_under_a_box(sure=0.6)  # under CLASS_SURE
+    found = segment.instances_from_maps(obj, core, truth.shape, truth > 0, classes=classes)
+    assert found.count == 1 and (found.instances[truth > 0] == 1).all()
+
+
+def test_votes_join_the_pieces_of_one_class_and_not_of_two():
+    """A can in front of a box: the box's two pieces vote for one centre and are joined;
+    pieces of two items of unlike classes voting for one place are not."""
+    from lesample.detector import segment
+
+    truth = _box_behind_a_can()
+    obj, core = segment.targets(truth)
+    votes = segment.centre_offsets(truth)
+    k = segment.SCALE_OUT
+    lab = truth[k // 2::k, k // 2::k]
+    classes = np.zeros((8,) + obj.shape, np.float32)
+    classes[2][lab == 1], classes[5][lab == 2] = 1.0, 1.0  # box class 2, can class 5
+    found = segment.instances_from_maps(obj, core, truth.shape, truth > 0, votes=votes,
+                                        classes=classes)
+    assert found.count == 2
+    # the box's right piece seen as of another class than its left: not one item
+    right = np.zeros_like(lab, bool)
+    right[:, 72 // k:] = lab[:, 72 // k:] == 1
+    classes[2][right], classes[6][right] = 0.0, 1.0
+    found = segment.instances_from_maps(obj, core, truth.shape, truth > 0, votes=votes,
+                                        classes=classes)
+    assert found.count == 3
+
+
 @pytest.mark.parametrize("k", [2, 4])
 def test_segmenter_batches_keep_crops_and_targets_aligned(k):
     """A crop, its mirror and its noise keep each output pixel over its own k x k pixels, at
@@ -295,15 +380,17 @@ def test_segmenter_batches_keep_crops_and_targets_aligned(k):
     rgb[:, truth > 0] = 255
     target = np.clip(segment.targets(truth, k) * 255 + 0.5, 0, 255).astype(np.uint8)
     votes = segment.centre_offsets(truth, k).astype(np.float16)
+    kinds = segment.class_targets(truth, np.array([3]), k)
     data = SegSet(rgb, np.zeros((n, h, w), np.float16), np.ones(n, bool), np.stack([target] * n),
-                  np.stack([votes] * n))
+                  np.stack([votes] * n), np.stack([kinds] * n))
     cfg = SimpleNamespace(seg_batch=16, seg_crop=48, seg_scale=k)
     gen = torch.Generator().manual_seed(0)
     x, y = train_seg._batch(data, cfg, gen, train_seg.noise_bank(cfg, gen))
     out = 48 // k
-    assert x.shape == (16, 6, 48, 48) and y.shape == (16, 4, out, out)
+    assert x.shape == (16, 6, 48, 48) and y.shape == (16, 5, out, out)
     bright = x[:, 0].reshape(16, out, k, out, k).mean(dim=(2, 4)) > 0
     assert torch.equal(bright, y[:, 0] > 0.5)
+    assert torch.equal(y[:, 4] == 4, bright)  # the object's class, 3, plus one; 0 off it
     # mirrored or not, every object pixel of a crop votes for the same (the object's) centre
     cols = torch.arange(out, dtype=torch.float32)
     for j in range(16):

@@ -19,6 +19,10 @@ from lesample.cli.common import OUTPUT, SEED, exit_codes
               help="Training epochs (default: as the shipped weights).")
 @click.option("--workers", type=click.IntRange(1, 16), default=2, show_default=True,
               help="Rendering processes (the result does not depend on it).")
+@click.option("--class-maps", is_flag=True,
+              help="The segmenter also maps each pixel's class, and its regions are cut by "
+                   "class: better from RGB alone, slower to train and to run (not the shipped "
+                   "weights; docs/perception.md).")
 @click.option("--data", default=None,
               help="Train the classifier on your labelled images instead: a Pascal VOC folder "
                    "or a COCO JSON file or folder (starting from --base).")
@@ -30,7 +34,7 @@ from lesample.cli.common import OUTPUT, SEED, exit_codes
               help="With --data: weights to start from, whose segmenter is kept (default: "
                    "the shipped ones).")
 def train_detector(seed: int, output: str, scenes: int | None, epochs: int | None,
-                   workers: int, data: str | None, class_map: str | None,
+                   workers: int, class_maps: bool, data: str | None, class_map: str | None,
                    camera_file: str | None, base: str | None) -> None:
     """Train the detector (instance segmenter and classifier) on pybullet renders of random
     grocery clutter, or its classifier on your own labelled images (--data).
@@ -44,6 +48,8 @@ def train_detector(seed: int, output: str, scenes: int | None, epochs: int | Non
     """
     from dataclasses import replace
 
+    if class_maps and data is not None:
+        raise click.UsageError("--class-maps trains the segmenter, which --data keeps")
     if data is not None:
         from lesample.detector.datasets import load_data
         from lesample.detector.finetune import finetune
@@ -61,7 +67,7 @@ def train_detector(seed: int, output: str, scenes: int | None, epochs: int | Non
 
     from lesample.detector.train import TrainConfig, train
 
-    cfg = TrainConfig(seed=seed, workers=workers)
+    cfg = TrainConfig(seed=seed, workers=workers, seg_class_maps=class_maps)
     if scenes is not None:
         cfg = replace(cfg, train_scenes=scenes, val_scenes=max(10, scenes // 10))
     if epochs is not None:

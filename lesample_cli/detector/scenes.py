@@ -59,15 +59,18 @@ class SegSet:
     has_depth: np.ndarray  # (N,) bool: a table plane was found
     target: np.ndarray  # (N, 2, h/s, w/s) uint8: object, core depth, times 255 (s: scale)
     votes: np.ndarray  # (N, 2, h/s, w/s) float16: offsets to the centre, output pixels
+    classes: np.ndarray  # (N, h/s, w/s) uint8: 1 + the class index of the item there, or 0
 
     @staticmethod
     def concat(parts: list["SegSet"]) -> "SegSet":
         return SegSet(*(np.concatenate([getattr(p, f) for p in parts])
-                        for f in ("rgb", "height", "has_depth", "target", "votes")))
+                        for f in ("rgb", "height", "has_depth", "target", "votes", "classes")))
 
 
-def seg_sample(frame: Frame, scale: int = segment.SCALE_OUT
-               ) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray, np.ndarray]:
+def seg_sample(frame: Frame, classes: list[int], scale: int = segment.SCALE_OUT
+               ) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray, np.ndarray, np.ndarray]:
+    """One scene's inputs and targets; ``classes[k - 1]`` is the class index of the
+    frame's instance k."""
     height = segment.height_map(frame.depth, frame.K)
     h, w = frame.rgb.shape[:2]
     h, w = h - h % 16, w - w % 16  # as the network's input is cropped
@@ -75,10 +78,12 @@ def seg_sample(frame: Frame, scale: int = segment.SCALE_OUT
         segment.height_channel(height[:h, :w])
     target = np.clip(segment.targets(frame.instances, scale) * 255 + 0.5, 0, 255).astype(np.uint8)
     votes = segment.centre_offsets(frame.instances, scale).astype(np.float16)
-    return frame.rgb[:h, :w].copy(), channel.astype(np.float16), height is not None, target, votes
+    kinds = segment.class_targets(frame.instances, np.asarray(classes), scale)
+    return (frame.rgb[:h, :w].copy(), channel.astype(np.float16), height is not None, target,
+            votes, kinds)
 
 
 def seg_set(samples: list[tuple]) -> SegSet:
-    rgb, height, has_depth, target, votes = zip(*samples)
+    rgb, height, has_depth, target, votes, kinds = zip(*samples)
     return SegSet(np.stack(rgb), np.stack(height), np.array(has_depth), np.stack(target),
-                  np.stack(votes))
+                  np.stack(votes), np.stack(kinds))

@@ -56,6 +56,14 @@ VOTE_NORM_PX = 32.0  # image pixels: the network's vote channels are the offset 
 # pixels (8) against 64: set before the network was scored; on the validation renders 0.901 /
 # 0.867, join 8: 0.900 / 0.870, join 12: 0.905 / 0.854, cores of 4: 0.903 / 0.865.
 FRAGMENT = 0.5  # what may join an instance that votes for its own core: below this share of it
+# The class maps' decoding (``label_by_class``), chosen on the 120 validation renders in short
+# trainings (2026-12-18): a pixel's class counts where its top class has CLASS_SURE; a
+# coreless region of one class is an instance of its own at CLASS_REGION_SURE on average;
+# two instances' votes may join them only if their mean class vectors' cosine exceeds
+# CLASS_SAME (pieces of one item, where the class maps are unsure of it, still join)
+CLASS_SURE = 0.8
+CLASS_REGION_SURE = 0.9
+CLASS_SAME = 0.2
 HEIGHT_SCALE = 10.0  # metres -> decimetres
 # A step in the height channel: neighbours this far apart (decimetres: 1 cm) and twice as
 # far as either next pair (a steep face rises steadily; an occluding edge jumps)
@@ -130,8 +138,9 @@ class FoldedConv(nn.Conv2d):
 
 class SegNet(nn.Module):
     """Input (N, inputs, H, W) (``net_input``), the image at full resolution, H and W
-    multiples of 16; output (N, outputs, H/scale, W/scale) logits: object, core, and the two
-    votes. Each 2 x 2 block of pixels is seen as 4 x inputs channels (``FoldedConv``: a
+    multiples of 16; output (N, outputs, H/scale, W/scale) logits: object, core, the two
+    votes and, beyond 4 outputs, one class map per catalogue class (which class the item at
+    the pixel is: the strip of a red box under a brown one is red, wherever its core is). Each 2 x 2 block of pixels is seen as 4 x inputs channels (``FoldedConv``: a
     1-pixel seam between two items is still there, where an average would blur it), then an
     encoder to 1/16 of the image and a light top-down path back to 1/4 (feature-pyramid
     style: the coarse features upsampled and added to a 1x1 projection of the finer ones).
@@ -147,7 +156,8 @@ class SegNet(nn.Module):
         if inputs not in (5, IN_CHANNELS):  # 5: without the height's steps (before 2026-12-16)
             raise ValueError(f"{inputs} input channels: expected 5 or {IN_CHANNELS}")
         w = self.width = width
-        self.outputs = outputs  # 2: object, core (weights of before 2026-12-15); 4: and votes
+        # 2: object, core (weights of before 2026-12-15); 4: and votes; more: and class maps
+        self.outputs = outputs
         self.scale = scale
         self.inputs = inputs
         self.stem = nn.Sequential(_bn_relu(FoldedConv(inputs, w)), _conv(w, w))  # 1/4
@@ -326,6 +336,14 @@ def targets(instances: np.ndarray, scale: int = SCALE_OUT) -> np.ndarray:
     return out
 
 
+def class_targets(instances: np.ndarray, classes: np.ndarray, scale: int = SCALE_OUT
+                  ) -> np.ndarray:
+    """(H/scale, W/scale) uint8: 1 + the class index of the item at each output pixel (the
+    class of instance k is ``classes[k - 1]``), 0 off the items."""
+    table = np.concatenate([[0], np.asarray(classes, np.int64) + 1]).astype(np.uint8)
+    return table[_sampled(instances, scale)]
+
+
 def centre_offsets(instances: np.ndarray, scale: int = SCALE_OUT) -> np.ndarray:
     """(2, H/scale, W/scale) float32: from each object pixel to the centroid of its instance's
     visible pixels (rows, columns; output pixels), 0 off the objects. Every piece of an item
@@ -352,31 +370,54 @@ class Segmentation:
 def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int],
                         obj_full: np.ndarray, scale: int = SCALE_OUT,
                         min_core: int | None = None, votes: np.ndarray | None = None,
-                        join: float | None = None) -> Segmentation:
+                        join: float | None = None,
+                        classes: np.ndarray | None = None) -> Segmentation:
     """Connected cores, each object pixel joined to the nearest core of its own connected
     object region (a region with no core is one instance of its own), at the maps'
     resolution; with ``votes`` (``centre_offsets``' maps), instances whose pixels vote for
-    centres less than ``join`` output pixels apart are one. Then carried to ``shape`` and cut
-    by ``obj_full``, the full-resolution object map. ``min_core`` and ``join`` are in output
-    pixels; by default ``DECODING``'s for ``scale`` (``MIN_CORE`` without votes)."""
+    centres less than ``join`` output pixels apart are one. With ``classes`` (the class maps'
+    probabilities, (K, h, w)) the regions are those of one class (``label_by_class``) and
+    votes join only instances of a like class (``like_classes``). Then carried to ``shape``
+    and cut by ``obj_full``, the full-resolution object map. ``min_core`` and ``join`` are in
+    output pixels; by default ``DECODING``'s for ``scale`` (``MIN_CORE`` without votes)."""
     rule = decoding(scale)
     if min_core is None:
         min_core = round(MIN_CORE / scale ** 2) if votes is None else rule.min_core
-    low, count = label_maps(obj, core, min_core, rule.min_region)
+    if classes is None:
+        low, count = label_maps(obj, core, min_core, rule.min_region)
+    else:
+        low, count = label_by_class(obj, core, classes, min_core, rule.min_region)
     if votes is not None:
-        low, count = join_by_votes(low, count, votes, core, rule.join if join is None else join)
+        same = None if classes is None else like_classes(low, count, classes)
+        low, count = join_by_votes(low, count, votes, core, rule.join if join is None else join,
+                                   same)
     return Segmentation(to_full(low, shape, obj_full, scale), count)
 
 
+def like_classes(low: np.ndarray, count: int, classes: np.ndarray) -> np.ndarray:
+    """(count, count) bool: whether two instances' mean class vectors have a cosine over
+    ``CLASS_SAME``."""
+    from scipy import ndimage
+
+    if count == 0:
+        return np.zeros((0, 0), bool)
+    index = np.arange(1, count + 1)
+    mean = np.stack([ndimage.mean(c, low, index) for c in classes], axis=1)
+    unit = mean / np.maximum(np.linalg.norm(mean, axis=1, keepdims=True), 1e-9)
+    return unit @ unit.T > CLASS_SAME
+
+
 def join_by_votes(low: np.ndarray, count: int, votes: np.ndarray, core: np.ndarray,
-                  join: float = DECODING[SCALE_OUT].join) -> tuple[np.ndarray, int]:
+                  join: float = DECODING[SCALE_OUT].join,
+                  same: np.ndarray | None = None) -> tuple[np.ndarray, int]:
     """Instances (labels 1..count) whose pixels' votes (pixel plus offset, the median over
     each instance) lie less than ``join`` output pixels apart are one instance: the pieces
     of an item cut apart by another in front of it, and the fragments of one whose core
     broke in two. Not when the centre they vote for is in the core of one of the two and the
     other is more than a ``FRAGMENT`` of it: a can in front of the middle of a box, whose
     pieces vote for the can's centre; a box lying centred on a larger one, whose visible
-    ring votes for the middle of the box on top. Labels renumbered 1..n."""
+    ring votes for the middle of the box on top. With ``same`` ((count, count) bool), only
+    the pairs it allows. Labels renumbered 1..n."""
     from scipy import ndimage
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import connected_components
@@ -388,6 +429,8 @@ def join_by_votes(low: np.ndarray, count: int, votes: np.ndarray, core: np.ndarr
     at = np.stack([ndimage.median(rows + votes[0], low, index),
                    ndimage.median(cols + votes[1], low, index)], axis=1)
     close = np.linalg.norm(at[:, None] - at[None], axis=2) < join
+    if same is not None:
+        close &= same
     sizes = np.bincount(low.ravel(), minlength=count + 1)[1:]
     for a, b in zip(*np.nonzero(np.triu(close, 1))):
         r, c = np.round((at[a] + at[b]) / 2).astype(int)
@@ -432,6 +475,57 @@ def label_maps(obj: np.ndarray, core: np.ndarray, min_core: int,
     return low, count
 
 
+def label_by_class(obj: np.ndarray, core: np.ndarray, classes: np.ndarray, min_core: int,
+                   min_region: int = DECODING[SCALE_OUT].min_region) -> tuple[np.ndarray, int]:
+    """``label_maps`` over the regions of one class: the object pixels whose top class is
+    sure (``CLASS_SURE``) fall into connected regions of one class each, and the cores
+    inside a region share it out; a coreless region of a class sure on average
+    (``CLASS_REGION_SURE``) is an instance of its own. So the strip of an item under another
+    of a different class is found even where the core map runs over it. The object pixels
+    left (unsure, or in a small or unsure coreless region) join the nearest instance of
+    their object region; an object region with none is one when large enough, as in
+    ``label_maps``."""
+    from scipy import ndimage
+
+    top, sure = classes.argmax(0), classes.max(0)
+    fg = obj > OBJECT
+    seeds, n = ndimage.label(fg & (core > CORE))
+    sizes = np.bincount(seeds.ravel(), minlength=n + 1)
+    seeds[(sizes < min_core)[seeds]] = 0
+    low = np.zeros(obj.shape, np.int32)
+    count = 0
+    for k in range(len(classes)):
+        regions, _ = ndimage.label(fg & (top == k) & (sure >= CLASS_SURE))
+        for r, box in enumerate(ndimage.find_objects(regions), 1):
+            mine = regions[box] == r
+            inside = np.where(mine, seeds[box], 0)
+            cores = np.unique(inside[inside > 0])
+            if len(cores) == 0:
+                if mine.sum() >= min_region and sure[box][mine].mean() >= CLASS_REGION_SURE:
+                    count += 1
+                    low[box][mine] = count
+                continue
+            if len(cores) == 1:
+                low[box][mine] = count + 1
+            else:
+                remap = np.zeros(int(cores.max()) + 1, np.int32)
+                remap[cores] = np.arange(count + 1, count + 1 + len(cores))
+                _, (iy, ix) = ndimage.distance_transform_edt(inside == 0, return_indices=True)
+                low[box][mine] = remap[inside[iy, ix]][mine]
+            count += len(cores)
+    regions, _ = ndimage.label(fg)
+    left = fg & (low == 0)
+    if left.any() and count:
+        _, (iy, ix) = ndimage.distance_transform_edt(low == 0, return_indices=True)
+        near = left & (regions[iy, ix] == regions)
+        low[near] = low[iy[near], ix[near]]
+    rest, m = ndimage.label(fg & (low == 0))
+    for j in np.nonzero(np.bincount(rest.ravel(), minlength=m + 1)[1:] >= min_region)[0] + 1:
+        count += 1
+        low[rest == j] = count
+    return low, count
+
+
 def to_full(low: np.ndarray, shape: tuple[int, int], obj_full: np.ndarray,
             scale: int = SCALE_OUT) -> np.ndarray:
     """Labels at the maps' resolution carried to ``shape``, cut by the full-resolution
@@ -470,11 +564,11 @@ class Segmenter:
 
     @torch.no_grad()
     def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> "Maps":
-        """Object and core probabilities and the votes at the network's output scale, and
-        the object map at full resolution (bilinear), for the image's area that is a multiple
-        of 16 pixels. One image runs on one thread (faster than two on a shared machine)."""
+        """Object and core probabilities, the votes and the class maps' probabilities (for
+        a network that has them) at the network's output scale, and the object map at full
+        resolution (bilinear), for the image's area that is a multiple of 16 pixels. One image runs on one thread (faster than two on a shared machine)."""
         x = torch.from_numpy(net_input(rgb, height, self.net.inputs))[None]
-        voting = self.net.outputs == 4  # weights from before the votes have 2 outputs
+        voting = self.net.outputs >= 4  # weights from before the votes have 2 outputs
         layout = torch.channels_last if self.bf16 else torch.contiguous_format
         threads = torch.get_num_threads()
         torch.set_num_threads(1)
@@ -496,13 +590,14 @@ class Segmenter:
         obj_full = np.zeros((h, w), bool)
         obj_full[:hc, :wc] = (full[0, 0] > 0).numpy()
         scale = self.net.scale
-        votes = (out[0, 2:] * vote_norm(scale)).numpy() if voting else None
-        return Maps(prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full, votes, scale)
+        votes = (out[0, 2:4] * vote_norm(scale)).numpy() if voting else None
+        classes = torch.softmax(out[0, 4:], 0).numpy() if self.net.outputs > 4 else None
+        return Maps(prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full, votes, scale, classes)
 
     def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:
         m = self.maps(rgb, height)
         return instances_from_maps(m.obj, m.core, rgb.shape[:2], m.obj_full, m.scale,
-                                   votes=m.votes)
+                                   votes=m.votes, classes=m.classes)
 
 
 class Maps(NamedTuple):
@@ -511,6 +606,7 @@ class Maps(NamedTuple):
     obj_full: np.ndarray  # (H, W) bool, the object map at full resolution
     votes: np.ndarray | None  # (2, H/s, W/s) offsets to the centre, output pixels; or None
     scale: int  # image pixels per output pixel
+    classes: np.ndarray | None = None  # (K, H/s, W/s) class probabilities of the item there
 
 
 # --- with depth: split an instance whose top faces stand at different heights --------------

@@ -44,6 +44,9 @@ class TrainConfig:
     seg_crop: int = 224  # the segmenter trains on square crops of the image, pixels
     seg_lr: float = 4e-3
     seg_scale: int = segment.SCALE_OUT  # image pixels per pixel of the segmenter's maps
+    # the segmenter also maps each pixel's class (``train-detector --class-maps``; off in the
+    # shipped weights: it trains in about 24 minutes here against the 20 of the target)
+    seg_class_maps: bool = False
 
 
 def _render_chunk(job: tuple[str, int, int, int, int, int]):
@@ -56,7 +59,8 @@ def _render_chunk(job: tuple[str, int, int, int, int, int]):
         cut += [(c.patch, c.features, names.index(scene.classes[c.name]), c.pixels)
                 for c in crops(scene.frame)]
         if k < with_seg:
-            seg.append(scenes.seg_sample(scene.frame, scale))
+            kinds = [names.index(scene.classes[n]) for n in scene.frame.names]
+            seg.append(scenes.seg_sample(scene.frame, kinds, scale))
     return _dataset(cut), (scenes.seg_set(seg) if seg else None)
 
 
@@ -143,7 +147,7 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> Classifier:
     val_set, _ = render("val", cfg.val_scenes, cfg.seed, cfg.workers)
     log(f"rendered {len(train_set.labels)} training and {len(val_set.labels)} validation crops, "
         f"{len(seg_set.height)} segmenter scenes, in {time.perf_counter() - tick:.0f} s")
-    segmenter = train_segmenter(seg_set, cfg, log)
+    segmenter = train_segmenter(seg_set, cfg, log, len(classes) if cfg.seg_class_maps else 0)
     del seg_set
     x, f = to_tensors(train_set.patches, train_set.features)
     y = torch.from_numpy(train_set.labels)

@@ -4,7 +4,8 @@ Each step draws a batch of scenes and a square crop of each (the network is full
 convolutional, so it trains on crops and runs on the whole image), with colour noise, a
 mirror, jittered height (depth noise) and, on 40 % of the samples, no depth at all: one
 network for RGB-D and RGB. Loss: binary cross-entropy on the object map and on the core
-depth (a soft target in [0, 1]), Huber on the votes for each pixel's instance centre. On a
+depth (a soft target in [0, 1]), Huber on the votes for each pixel's instance centre and,
+for a network with class maps, cross-entropy on each object pixel's class. On a
 CPU with native bfloat16 the forward pass runs in bfloat16 autocast (the loss, the optimiser
 and the weights stay float32).
 """
@@ -24,6 +25,9 @@ from lesample.detector.segment import (IN_CHANNELS, SegNet, Segmenter, height_st
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
 VOTE_WEIGHT = 0.25  # of the votes' loss (Huber, on object pixels) beside the maps' BCE
+# of the class maps' cross-entropy (on object pixels): in short trainings 0.5 took the
+# network's room from the other maps (validation F1 with depth 0.86 -> 0.74); 0.05 did not
+CLASS_WEIGHT = 0.05
 THREADS = 2  # fixed, so a seed gives the same weights; the renders are done by then
 
 
@@ -41,8 +45,9 @@ def noise_bank(cfg, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
 
 def _batch(data: SegSet, cfg, gen: torch.Generator,
            bank: tuple[torch.Tensor, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
-    """A batch of augmented crops, (B, 6, c, c) in channels-last memory, and their targets:
-    colour gain per channel, an offset and pixel noise; height scaled by a few percent and
+    """A batch of augmented crops, (B, 6, c, c) in channels-last memory, and their targets
+    (B, 5, c/k, c/k): object, core, the two votes and 1 + the class index (0 off the items).
+    Colour gain per channel, an offset and pixel noise; height scaled by a few percent and
     noise (its steps found before, on the clean height); no depth at all on a share;
     mirrored on half."""
     n, h, w = data.height.shape
@@ -74,37 +79,48 @@ def _batch(data: SegSet, cfg, gen: torch.Generator,
     window = [(i, slice(y // k, (y + c) // k), slice(x // k, (x + c) // k)) for i, y, x in cut]
     tgt = torch.from_numpy(np.stack([data.target[i, :, r, s] for i, r, s in window])).float() / 255.0
     votes = torch.from_numpy(np.stack([data.votes[i, :, r, s] for i, r, s in window])).float()
+    kinds = torch.from_numpy(np.stack([data.classes[i, None, r, s] for i, r, s in window])).float()
     inp[flip] = inp[flip].flip(2)
     tgt[flip] = tgt[flip].flip(3)
     votes[flip] = votes[flip].flip(3)
     votes[flip, 1] *= -1  # mirrored, a vote to the right points left
-    # (B, 6, c, c) viewed over channels-last memory; (B, 4, c/k, c/k): object, core, votes
-    return inp.permute(0, 3, 1, 2), torch.cat([tgt, votes / vote_norm(k)], 1)
+    kinds[flip] = kinds[flip].flip(3)
+    # (B, 6, c, c) viewed over channels-last memory; (B, 5, c/k, c/k)
+    return inp.permute(0, 3, 1, 2), torch.cat([tgt, votes / vote_norm(k), kinds], 1)
 
 
 def seg_loss(out: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
-    """Binary cross-entropy on the object and core maps; Huber on the votes, over the
-    object pixels only (elsewhere a vote means nothing)."""
+    """Binary cross-entropy on the object and core maps; Huber on the votes and, with class
+    maps (outputs beyond 4), cross-entropy on the class, both over the object pixels only
+    (elsewhere a vote or a class means nothing)."""
     maps = nn.functional.binary_cross_entropy_with_logits(out[:, :2], target[:, :2])
     on = target[:, :1] > 0.5
-    votes = nn.functional.huber_loss(out[:, 2:], target[:, 2:], reduction="none", delta=1.0)
-    return maps + VOTE_WEIGHT * (votes * on).sum() / (2 * on.sum()).clamp(min=1)
+    votes = nn.functional.huber_loss(out[:, 2:4], target[:, 2:4], reduction="none", delta=1.0)
+    loss = maps + VOTE_WEIGHT * (votes * on).sum() / (2 * on.sum()).clamp(min=1)
+    if out.shape[1] > 4:
+        kind = (target[:, 4].long() - 1).clamp(min=0)
+        ce = nn.functional.cross_entropy(out[:, 4:], kind, reduction="none")
+        loss = loss + CLASS_WEIGHT * (ce * on[:, 0]).sum() / on.sum().clamp(min=1)
+    return loss
 
 
-def train_segmenter(data: SegSet, cfg, log: Callable[[str], None] = print) -> Segmenter:
+def train_segmenter(data: SegSet, cfg, log: Callable[[str], None] = print,
+                    classes: int = 0) -> Segmenter:
+    """A trained segmenter; with ``classes`` > 0 it also maps each pixel's class."""
     threads = torch.get_num_threads()
     torch.set_num_threads(THREADS)
     try:
-        return _train(data, cfg, log)
+        return _train(data, cfg, log, classes)
     finally:
         torch.set_num_threads(threads)
 
 
-def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
+def _train(data: SegSet, cfg, log: Callable[[str], None], classes: int) -> Segmenter:
     gen = torch.Generator().manual_seed(cfg.seed + 1)
     bf16 = native_bf16()
     layout = torch.channels_last
-    net = SegNet(cfg.seg_width, scale=cfg.seg_scale).to(memory_format=layout)
+    net = SegNet(cfg.seg_width, outputs=4 + classes, scale=cfg.seg_scale) \
+        .to(memory_format=layout)
     bank = noise_bank(cfg, gen)
     opt = torch.optim.AdamW(net.parameters(), lr=cfg.seg_lr, weight_decay=1e-4)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, cfg.seg_lr, total_steps=max(cfg.seg_steps, 1))
@@ -126,7 +142,7 @@ def _train(data: SegSet, cfg, log: Callable[[str], None]) -> Segmenter:
             running = 0.0
     meta = {"seg_scenes": int(len(data.height)), "seg_steps": cfg.seg_steps,
             "seg_width": cfg.seg_width, "seg_scale": cfg.seg_scale, "seg_batch": cfg.seg_batch,
-            "seg_crop": cfg.seg_crop,
+            "seg_crop": cfg.seg_crop, "seg_class_maps": classes,
             "seg_seconds": round(time.perf_counter() - tick, 1),
             "seg_precision": "bfloat16 autocast" if bf16 else "float32"}
     return Segmenter(net.to(memory_format=torch.contiguous_format).eval(), meta)
