@@ -463,16 +463,25 @@ def label_maps(obj: np.ndarray, core: np.ndarray, min_core: int,
         cores = np.unique(inside[inside > 0])
         if len(cores) == 0 and mine.sum() < min_region:
             continue  # a speck of object with no core: noise
-        if len(cores) <= 1:  # one instance: the region (with its core, or none)
-            count += 1
-            low[box][mine] = count
-            continue
-        remap = np.zeros(int(cores.max()) + 1, np.int32)
-        remap[cores] = np.arange(count + 1, count + 1 + len(cores))
-        _, (iy, ix) = ndimage.distance_transform_edt(inside == 0, return_indices=True)
-        low[box][mine] = remap[inside[iy, ix]][mine]
-        count += len(cores)
+        count = _share_out(low, box, mine, inside, cores, count)
     return low, count
+
+
+def _share_out(low: np.ndarray, box: tuple[slice, slice], mine: np.ndarray,
+               inside: np.ndarray, cores: np.ndarray, count: int) -> int:
+    """A region (``mine`` within ``box``) labelled in ``low``: every pixel joins its nearest
+    core of ``cores`` (the core labels ``inside`` it), the instances numbered from
+    ``count + 1``; with one core or none the region is one instance. The new count."""
+    from scipy import ndimage
+
+    if len(cores) <= 1:
+        low[box][mine] = count + 1
+        return count + 1
+    remap = np.zeros(int(cores.max()) + 1, np.int32)
+    remap[cores] = np.arange(count + 1, count + 1 + len(cores))
+    _, (iy, ix) = ndimage.distance_transform_edt(inside == 0, return_indices=True)
+    low[box][mine] = remap[inside[iy, ix]][mine]
+    return count + len(cores)
 
 
 def label_by_class(obj: np.ndarray, core: np.ndarray, classes: np.ndarray, min_core: int,
@@ -500,19 +509,10 @@ def label_by_class(obj: np.ndarray, core: np.ndarray, classes: np.ndarray, min_c
             mine = regions[box] == r
             inside = np.where(mine, seeds[box], 0)
             cores = np.unique(inside[inside > 0])
-            if len(cores) == 0:
-                if mine.sum() >= min_region and sure[box][mine].mean() >= CLASS_REGION_SURE:
-                    count += 1
-                    low[box][mine] = count
-                continue
-            if len(cores) == 1:
-                low[box][mine] = count + 1
-            else:
-                remap = np.zeros(int(cores.max()) + 1, np.int32)
-                remap[cores] = np.arange(count + 1, count + 1 + len(cores))
-                _, (iy, ix) = ndimage.distance_transform_edt(inside == 0, return_indices=True)
-                low[box][mine] = remap[inside[iy, ix]][mine]
-            count += len(cores)
+            if len(cores) == 0 and (mine.sum() < min_region
+                                    or sure[box][mine].mean() < CLASS_REGION_SURE):
+                continue  # left to the nearest instance, below
+            count = _share_out(low, box, mine, inside, cores, count)
     regions, _ = ndimage.label(fg)
     left = fg & (low == 0)
     if left.any() and count:
