@@ -382,7 +382,7 @@ def test_segmenter_batches_keep_crops_and_targets_aligned(k):
     votes = segment.centre_offsets(truth, k).astype(np.float16)
     kinds = segment.class_targets(truth, np.array([3]), k)
     data = SegSet(rgb, np.zeros((n, h, w), np.float16), np.ones(n, bool), np.stack([target] * n),
-                  np.stack([votes] * n), np.stack([kinds] * n))
+                  np.stack([votes] * n), np.stack([kinds] * n), np.zeros((n, h, w), np.uint8))
     cfg = SimpleNamespace(seg_batch=16, seg_crop=48, seg_scale=k)
     gen = torch.Generator().manual_seed(0)
     x, y = train_seg._batch(data, cfg, gen, train_seg.noise_bank(cfg, gen))
@@ -419,6 +419,28 @@ def test_the_height_steps_mark_an_occluding_edge_not_a_steep_face():
     assert np.array_equal(both[0], steps) and both[1:].sum() == 0
     without = segment.net_input(np.zeros((16, 16, 3), np.uint8), np.full((16, 16), 0.02), 5)
     assert without.shape == (5, 16, 16)  # the input of the networks trained before the steps
+
+
+def test_steps_found_once_per_scene_are_each_crops_own():
+    """Training finds a scene's steps once; each crop's, cut from them and found again along
+    the crop's border, are bit for bit what ``height_steps`` finds in the crop itself."""
+    from lesample.detector import segment, train_seg
+
+    rng = np.random.default_rng(0)
+    height = np.zeros((96, 128), np.float32)
+    for _ in range(12):  # boxes at random heights, some on others, and a steep ramp
+        y, x = rng.integers(0, 80), rng.integers(0, 110)
+        height[y:y + rng.integers(6, 30), x:x + rng.integers(6, 30)] += rng.uniform(0.1, 1.5)
+    height[10:40, 60:90] += np.linspace(0, 1.2, 30)[None, :]
+    height = (height + rng.normal(0, 0.01, height.shape)).astype(np.float16)
+    across, down = segment.steps_by_axis(height)
+    packed = (across > 0).astype(np.uint8) | ((down > 0).astype(np.uint8) << 1)
+    assert across.any() and down.any()
+    corners = [(0, 0), (96 - 48, 128 - 48), (0, 128 - 48), (96 - 48, 0)]
+    corners += [(int(rng.integers(0, 49)), int(rng.integers(0, 81))) for _ in range(40)]
+    for y, x in corners:
+        crop = height[y:y + 48, x:x + 48].astype(np.float32)
+        assert np.array_equal(train_seg.crop_steps(packed, crop, y, x), segment.height_steps(crop))
 
 
 def test_the_segmenter_folds_the_image_inside_its_first_convolution():

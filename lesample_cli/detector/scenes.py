@@ -60,15 +60,19 @@ class SegSet:
     target: np.ndarray  # (N, 2, h/s, w/s) uint8: object, core depth, times 255 (s: scale)
     votes: np.ndarray  # (N, 2, h/s, w/s) float16: offsets to the centre, output pixels
     classes: np.ndarray  # (N, h/s, w/s) uint8: 1 + the class index of the item there, or 0
+    # (N, h, w) uint8: the clean height's steps (``segment.steps_by_axis``) across the image
+    # (bit 0) and down it (bit 1), found once per scene for the crops (``train_seg``)
+    steps: np.ndarray
 
     @staticmethod
     def concat(parts: list["SegSet"]) -> "SegSet":
         return SegSet(*(np.concatenate([getattr(p, f) for p in parts])
-                        for f in ("rgb", "height", "has_depth", "target", "votes", "classes")))
+                        for f in ("rgb", "height", "has_depth", "target", "votes", "classes",
+                                  "steps")))
 
 
 def seg_sample(frame: Frame, classes: list[int], scale: int = segment.SCALE_OUT
-               ) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray, np.ndarray, np.ndarray]:
+               ) -> tuple[np.ndarray, ...]:
     """One scene's inputs and targets; ``classes[k - 1]`` is the class index of the
     frame's instance k."""
     height = segment.height_map(frame.depth, frame.K)
@@ -79,11 +83,12 @@ def seg_sample(frame: Frame, classes: list[int], scale: int = segment.SCALE_OUT
     target = np.clip(segment.targets(frame.instances, scale) * 255 + 0.5, 0, 255).astype(np.uint8)
     votes = segment.centre_offsets(frame.instances, scale).astype(np.float16)
     kinds = segment.class_targets(frame.instances, np.asarray(classes), scale)
-    return (frame.rgb[:h, :w].copy(), channel.astype(np.float16), height is not None, target,
-            votes, kinds)
+    stored = channel.astype(np.float16)  # the steps of the height as the crops will have it
+    across, down = segment.steps_by_axis(stored)
+    steps = (across > 0).astype(np.uint8) | ((down > 0).astype(np.uint8) << 1)
+    return (frame.rgb[:h, :w].copy(), stored, height is not None, target, votes, kinds, steps)
 
 
 def seg_set(samples: list[tuple]) -> SegSet:
-    rgb, height, has_depth, target, votes, kinds = zip(*samples)
-    return SegSet(np.stack(rgb), np.stack(height), np.array(has_depth), np.stack(target),
-                  np.stack(votes), np.stack(kinds))
+    return SegSet(*(np.stack(part) if k != 2 else np.array(part)
+                    for k, part in enumerate(zip(*samples))))

@@ -288,8 +288,14 @@ def height_steps(channel: np.ndarray) -> np.ndarray:
     occludes another, as a box's front edge hides the item it rests on. The network is given
     these edges: from the height alone it did not find them (short trainings, three seeds:
     validation F1 with depth 0.856 -> 0.865, the lower items of stacks 0.481 -> 0.499)."""
+    across, down = steps_by_axis(channel)
+    return np.maximum(across, down)
+
+
+def steps_by_axis(channel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``height_steps`` across the image (between neighbours in a row) and down it, apart."""
     x = channel.astype(np.float32)
-    return np.maximum(_steps_along_rows(x), _steps_along_rows(x.swapaxes(-1, -2)).swapaxes(-1, -2))
+    return _steps_along_rows(x), _steps_along_rows(x.swapaxes(-1, -2)).swapaxes(-1, -2)
 
 
 def _steps_along_rows(x: np.ndarray) -> np.ndarray:

@@ -20,7 +20,7 @@ import torch
 from torch import nn
 
 from lesample.detector.scenes import SegSet
-from lesample.detector.segment import (IN_CHANNELS, SegNet, Segmenter, height_steps,
+from lesample.detector.segment import (IN_CHANNELS, SegNet, Segmenter, _steps_along_rows,
                                        native_bf16, vote_norm)
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
@@ -65,7 +65,8 @@ def _batch(data: SegSet, cfg, gen: torch.Generator,
     rgb = torch.from_numpy(np.stack([data.rgb[i, y:y + c, x:x + c] for i, y, x in cut])).float()
     rgb.mul_(gain / 127.5).add_(offset - gain)  # (v / 127.5 - 1) * gain + offset
     clean = np.stack([data.height[i, y:y + c, x:x + c] for i, y, x in cut]).astype(np.float32)
-    steps = torch.from_numpy(np.stack([height_steps(h) for h in clean]))  # faster than at once
+    steps = torch.from_numpy(np.stack([crop_steps(data.steps[i], h, y, x)
+                                       for h, (i, y, x) in zip(clean, cut)]))
     hgt = torch.from_numpy(clean).mul_(scale)
     for j, (dy, dx) in enumerate(at):
         rgb[j].add_(bank[0][dy:dy + c, dx:dx + c])
@@ -87,6 +88,23 @@ def _batch(data: SegSet, cfg, gen: torch.Generator,
     kinds[flip] = kinds[flip].flip(3)
     # (B, 6, c, c) viewed over channels-last memory; (B, 5, c/k, c/k)
     return inp.permute(0, 3, 1, 2), torch.cat([tgt, votes / vote_norm(k), kinds], 1)
+
+
+def crop_steps(steps: np.ndarray, crop: np.ndarray, y: int, x: int) -> np.ndarray:
+    """``height_steps(crop)`` for the crop at (``y``, ``x``) of a scene whose steps across
+    and down (``SegSet.steps``) were found once: the same inside, and along the crop's
+    border, where a step is judged against the rise beside it within the crop, found again
+    from the crop's first and last four rows and columns. Bit for bit ``height_steps``
+    (``test_steps_found_once_per_scene_are_each_crops_own``), in a tenth of the time."""
+    c = crop.shape[0]
+    packed = steps[y:y + c, x:x + c]
+    across = (packed & 1).astype(np.float32)
+    down = (packed >> 1).astype(np.float32)
+    across[:, :2] = _steps_along_rows(crop[:, :4])[:, :2]
+    across[:, -2:] = _steps_along_rows(crop[:, -4:])[:, -2:]
+    down[:2] = _steps_along_rows(crop[:4].T).T[:2]
+    down[-2:] = _steps_along_rows(crop[-4:].T).T[-2:]
+    return np.maximum(across, down)
 
 
 def seg_loss(out: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
