@@ -295,10 +295,10 @@ def height_steps(channel: np.ndarray) -> np.ndarray:
 def steps_by_axis(channel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``height_steps`` across the image (between neighbours in a row) and down it, apart."""
     x = channel.astype(np.float32)
-    return _steps_along_rows(x), _steps_along_rows(x.swapaxes(-1, -2)).swapaxes(-1, -2)
+    return steps_along_rows(x), steps_along_rows(x.swapaxes(-1, -2)).swapaxes(-1, -2)
 
 
-def _steps_along_rows(x: np.ndarray) -> np.ndarray:
+def steps_along_rows(x: np.ndarray) -> np.ndarray:
     """``height_steps`` across the last axis only."""
     rise = np.abs(np.diff(x, axis=-1))
     beside = np.maximum(np.concatenate([rise[..., :1], rise[..., :-1]], -1),  # the pair before

@@ -20,8 +20,8 @@ import torch
 from torch import nn
 
 from lesample.detector.scenes import SegSet
-from lesample.detector.segment import (IN_CHANNELS, SegNet, Segmenter, _steps_along_rows,
-                                       native_bf16, vote_norm)
+from lesample.detector.segment import (IN_CHANNELS, SegNet, Segmenter, native_bf16,
+                                       steps_along_rows, vote_norm)
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
 VOTE_WEIGHT = 0.25  # of the votes' loss (Huber, on object pixels) beside the maps' BCE
@@ -95,15 +95,15 @@ def crop_steps(steps: np.ndarray, crop: np.ndarray, y: int, x: int) -> np.ndarra
     and down (``SegSet.steps``) were found once: the same inside, and along the crop's
     border, where a step is judged against the rise beside it within the crop, found again
     from the crop's first and last four rows and columns. Bit for bit ``height_steps``
-    (``test_steps_found_once_per_scene_are_each_crops_own``), in a tenth of the time."""
+    (``test_steps_found_once_per_scene_are_each_crops_own``)."""
     c = crop.shape[0]
     packed = steps[y:y + c, x:x + c]
     across = (packed & 1).astype(np.float32)
     down = (packed >> 1).astype(np.float32)
-    across[:, :2] = _steps_along_rows(crop[:, :4])[:, :2]
-    across[:, -2:] = _steps_along_rows(crop[:, -4:])[:, -2:]
-    down[:2] = _steps_along_rows(crop[:4].T).T[:2]
-    down[-2:] = _steps_along_rows(crop[-4:].T).T[-2:]
+    across[:, :2] = steps_along_rows(crop[:, :4])[:, :2]
+    across[:, -2:] = steps_along_rows(crop[:, -4:])[:, -2:]
+    down[:2] = steps_along_rows(crop[:4].T).T[:2]
+    down[-2:] = steps_along_rows(crop[-4:].T).T[-2:]
     return np.maximum(across, down)
 
 
