@@ -5,7 +5,7 @@ only as a label, never as an input to perception.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Callable, Iterator
 
 import numpy as np
@@ -66,9 +66,8 @@ class SegSet:
 
     @staticmethod
     def concat(parts: list["SegSet"]) -> "SegSet":
-        return SegSet(*(np.concatenate([getattr(p, f) for p in parts])
-                        for f in ("rgb", "height", "has_depth", "target", "votes", "classes",
-                                  "steps")))
+        return SegSet(*(np.concatenate([getattr(p, f.name) for p in parts])
+                        for f in fields(SegSet)))
 
 
 def seg_sample(frame: Frame, classes: list[int], scale: int = segment.SCALE_OUT
@@ -90,5 +89,6 @@ def seg_sample(frame: Frame, classes: list[int], scale: int = segment.SCALE_OUT
 
 
 def seg_set(samples: list[tuple]) -> SegSet:
-    return SegSet(*(np.stack(part) if k != 2 else np.array(part)
-                    for k, part in enumerate(zip(*samples))))
+    """The samples (``seg_sample``'s tuples, in ``SegSet``'s field order) stacked."""
+    return SegSet(*(np.array(part) if f.name == "has_depth" else np.stack(part)
+                    for f, part in zip(fields(SegSet), zip(*samples))))

@@ -140,10 +140,11 @@ class SegNet(nn.Module):
     """Input (N, inputs, H, W) (``net_input``), the image at full resolution, H and W
     multiples of 16; output (N, outputs, H/scale, W/scale) logits: object, core, the two
     votes and, beyond 4 outputs, one class map per catalogue class (which class the item at
-    the pixel is: the strip of a red box under a brown one is red, wherever its core is). Each 2 x 2 block of pixels is seen as 4 x inputs channels (``FoldedConv``: a
-    1-pixel seam between two items is still there, where an average would blur it), then an
-    encoder to 1/16 of the image and a light top-down path back to 1/4 (feature-pyramid
-    style: the coarse features upsampled and added to a 1x1 projection of the finer ones).
+    the pixel is: the strip of a red box under a brown one is red, wherever its core is).
+    Each 2 x 2 block of pixels is seen as 4 x inputs channels (``FoldedConv``: a 1-pixel seam
+    between two items is still there, where an average would blur it), then an encoder to
+    1/16 of the image and a light top-down path back to 1/4 (feature-pyramid style: the
+    coarse features upsampled and added to a 1x1 projection of the finer ones).
     At ``scale`` 2 the head gives each 1/4 pixel's four 1/2 pixels from its features (a
     sub-pixel convolution, Shi et al., 2016): the strip of a box that shows under the one on
     top, a few image pixels high, gets output pixels of its own at almost no cost."""
@@ -458,9 +459,7 @@ def label_maps(obj: np.ndarray, core: np.ndarray, min_core: int,
 
     fg = obj > OBJECT
     regions, _ = ndimage.label(fg)
-    seeds, n = ndimage.label(fg & (core > CORE))
-    sizes = np.bincount(seeds.ravel(), minlength=n + 1)
-    seeds[(sizes < min_core)[seeds]] = 0
+    seeds = _cores(fg, core, min_core)
     low = np.zeros(obj.shape, np.int32)
     count = 0
     for r, box in enumerate(ndimage.find_objects(regions), 1):
@@ -471,6 +470,16 @@ def label_maps(obj: np.ndarray, core: np.ndarray, min_core: int,
             continue  # a speck of object with no core: noise
         count = _share_out(low, box, mine, inside, cores, count)
     return low, count
+
+
+def _cores(fg: np.ndarray, core: np.ndarray, min_core: int) -> np.ndarray:
+    """The connected cores (``CORE`` and above) of at least ``min_core`` pixels, labelled."""
+    from scipy import ndimage
+
+    seeds, n = ndimage.label(fg & (core > CORE))
+    sizes = np.bincount(seeds.ravel(), minlength=n + 1)
+    seeds[(sizes < min_core)[seeds]] = 0
+    return seeds
 
 
 def _share_out(low: np.ndarray, box: tuple[slice, slice], mine: np.ndarray,
@@ -504,9 +513,7 @@ def label_by_class(obj: np.ndarray, core: np.ndarray, classes: np.ndarray, min_c
 
     top, sure = classes.argmax(0), classes.max(0)
     fg = obj > OBJECT
-    seeds, n = ndimage.label(fg & (core > CORE))
-    sizes = np.bincount(seeds.ravel(), minlength=n + 1)
-    seeds[(sizes < min_core)[seeds]] = 0
+    seeds = _cores(fg, core, min_core)
     low = np.zeros(obj.shape, np.int32)
     count = 0
     for k in range(len(classes)):
@@ -572,7 +579,8 @@ class Segmenter:
     def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> "Maps":
         """Object and core probabilities, the votes and the class maps' probabilities (for
         a network that has them) at the network's output scale, and the object map at full
-        resolution (bilinear), for the image's area that is a multiple of 16 pixels. One image runs on one thread (faster than two on a shared machine)."""
+        resolution (bilinear), for the image's area that is a multiple of 16 pixels. One
+        image runs on one thread (faster than two on a shared machine)."""
         x = torch.from_numpy(net_input(rgb, height, self.net.inputs))[None]
         voting = self.net.outputs >= 4  # weights from before the votes have 2 outputs
         layout = torch.channels_last if self.bf16 else torch.contiguous_format
