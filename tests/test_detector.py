@@ -477,6 +477,21 @@ def test_the_inference_form_of_the_segmenter_computes_the_same_maps():
     assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in fast.modules())
 
 
+@pytest.mark.parametrize("native, trained, runs_bf16", [
+    (True, "bfloat16 autocast", True), (True, None, True), (True, "float32", False),
+    (False, "bfloat16 autocast", False), (False, "float32", False)])
+def test_the_segmenter_runs_in_the_precision_it_was_trained_in(monkeypatch, native, trained,
+                                                                runs_bf16):
+    """bfloat16 only on a CPU that has it and for weights trained in it (weights that do not
+    say were: all before 2026-12-18); the shipped float32 weights run in float32 anywhere."""
+    from lesample.detector import segment
+
+    monkeypatch.setattr(segment, "native_bf16", lambda: native)
+    meta = {} if trained is None else {"seg_precision": trained}
+    assert segment.Segmenter(segment.SegNet(8), meta).bf16 is runs_bf16
+    assert segment.Segmenter(segment.SegNet(8), meta, bf16=not runs_bf16).bf16 is not runs_bf16
+
+
 def test_the_mirrored_look_turns_its_votes_back_and_older_weights_decode_without_votes():
     """The mirror's votes point the other way, so the averaged votes of a mirror-symmetric
     network's input are those of one pass; weights without vote channels (before
@@ -498,7 +513,7 @@ def test_the_mirrored_look_turns_its_votes_back_and_older_weights_decode_without
 
     old = segment.SegNet(8, outputs=2, scale=4, inputs=5)  # as trained before 2026-12-15
     loaded = _segmenter({"state_dict": old.state_dict(), "width": 8, "input": segment.INPUT},
-                        "old.pt")
+                        "old.pt", {})
     maps = loaded.maps(rgb, None)
     assert maps.votes is None and maps.core.shape == (64 // 4, 192 // 4)
     assert loaded.segment(rgb, None).instances.shape == rgb.shape[:2]

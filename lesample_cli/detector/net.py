@@ -126,11 +126,12 @@ def load_classifier(path: str | Path | None = None,
         first = str(err).strip().splitlines()[0][:160]
         raise FormatError(f"weights do not fit the network: {first}", source=source) from None
     return Classifier(net, names, float(data.get("temperature", 1.0)), dict(data.get("meta") or {}),
-                      _segmenter(data.get("segmenter"), source))
+                      _segmenter(data.get("segmenter"), source, dict(data.get("meta") or {})))
 
 
-def _segmenter(data: Any, source: str):
-    """The segmenter stored beside the classifier, or None (weights of an older version)."""
+def _segmenter(data: Any, source: str, meta: dict):
+    """The segmenter stored beside the classifier (``meta``: how the weights were trained),
+    or None (weights of an older version)."""
     from lesample.detector.segment import INPUT, SegNet, Segmenter
 
     if data is None:
@@ -150,4 +151,4 @@ def _segmenter(data: Any, source: str):
         first = str(err).strip().splitlines()[0][:160]
         raise FormatError(f"segmenter weights do not fit the network: {first}",
                           source=source) from None
-    return Segmenter(net)
+    return Segmenter(net, meta)

@@ -563,14 +563,19 @@ class Segmenter:
     """A trained SegNet in eval mode. With ``mirror`` (the default) it also looks at the
     image mirrored left to right and averages the two answers' logits (test-time
     augmentation: on the validation renders F1 0.876 -> 0.886 with depth, 0.833 -> 0.850
-    without). With ``bf16`` (the default where ``native_bf16()``) the network runs in
-    bfloat16 autocast, as it was trained: on the 120 validation renders the core map moves
-    by at most 0.02 and F1 is the same to 0.001."""
+    without). With ``bf16`` the network runs in bfloat16 autocast: by default where the CPU
+    has it natively and the weights were trained so (``meta["seg_precision"]``; weights
+    that do not say were), so a network runs in the precision it was trained in. Either
+    way little moves: on the 120 validation renders the core map by at most 0.02, F1 by
+    under 0.001."""
 
     def __init__(self, net: SegNet, meta: dict | None = None, mirror: bool = True,
                  bf16: bool | None = None):
         self.net, self.meta, self.mirror = net.eval(), dict(meta or {}), mirror
-        self.bf16 = native_bf16() if bf16 is None else bf16
+        if bf16 is None:
+            trained = self.meta.get("seg_precision", "bfloat16 autocast")
+            bf16 = native_bf16() and trained.startswith("bfloat16")
+        self.bf16 = bf16
         self.fast = for_inference(self.net)
         if self.bf16:
             self.fast = self.fast.to(memory_format=torch.channels_last)
