@@ -3,7 +3,7 @@ over the physical world after settling): per scene, how many items it detects, i
 class accuracy, and whether each detected support matches the truth. It checks that the
 shipped weights still perceive the 20-item scenes on their larger table and tote.
 
-Run:  python bench/detector_scenes.py [--scenes s1,...,s10]
+Run:  python bench/detector_scenes.py [--scenes s1,...,s10] [--weights W]
 """
 
 from __future__ import annotations
@@ -21,9 +21,11 @@ from lesample.sim.static_world import camera_world
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenes", default=",".join(SHIPPED + LARGE))
+    parser.add_argument("--weights", default=None,
+                        help="the detector's weights file (default: the shipped ones)")
     args = parser.parse_args()
     catalogue = default_catalogue()
-    detector = ImageDetector(catalogue)
+    detector = ImageDetector(catalogue, args.weights)
     totals = {}
     for name in args.scenes.split(","):
         scene = load_scene(name, catalogue)

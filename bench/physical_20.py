@@ -18,9 +18,11 @@ import statistics
 from collections import defaultdict
 
 from lesample.core.scene import LARGE
+from lesample.detector.model import ImageDetector
 from lesample.experiment.backends import run_processes, run_serial
 from lesample.experiment.protocol import PRESETS, ExperimentProtocol, pending
 from lesample.experiment.results import ResultsFile
+from lesample.loop.perception import DETECTORS
 from lesample.loop.planning import PlannerOptions
 
 SEARCH = "lazy_greedy([ff()], preferred=[ff()])"
@@ -56,15 +58,19 @@ def main() -> None:
     parser.add_argument("--methods", default="lesample,ffreplan")
     parser.add_argument("--scenes", default=",".join(LARGE))
     parser.add_argument("--perception", default="detector")
+    parser.add_argument("--weights", default=None,
+                        help="the detector's weights file (default: the shipped ones)")
     parser.add_argument("-o", "--output", default="results/physical_20items.jsonl")
     args = parser.parse_args()
     protocol = ExperimentProtocol(methods=tuple(args.methods.split(",")),
                                   scenes=tuple(args.scenes.split(",")),
                                   entropies=PRESETS["table1"], runs=args.runs, sim="pybullet",
-                                  perception=args.perception,
+                                  perception=args.perception, weights=args.weights,
                                   planner=PlannerOptions(search=SEARCH, inprocess=True,
                                                          time_limit=60.0))
     results = ResultsFile(args.output)
+    if DETECTORS[args.perception].weights:  # episodes of other weights are not mixed in
+        results.same_weights(ImageDetector(weights=args.weights).digest)
     todo = pending(protocol, results.done())
     print(f"{len(todo)} episodes to run", flush=True)
     run = run_serial(protocol, todo) if args.workers == 1 else \

@@ -51,6 +51,26 @@ def test_killed_bench_resumes_and_runs_each_episode_once(tmp_path):
     assert again.returncode == 0 and "running 0" in again.stderr and _keys(out) == after
 
 
+def test_a_bench_does_not_mix_episodes_perceived_with_other_weights(tmp_path):
+    """A bench perceiving through weights other than those a results file's episodes name
+    (by digest) refuses in one line, the file as it was; --weights needs an image
+    detector."""
+    out = tmp_path / "results.jsonl"
+    protocol = ExperimentProtocol(methods=("ffreplan",), scenes=("s1",), entropies=(0.3,), runs=1)
+    results = ResultsFile(out)
+    for record in run_serial(protocol, pending(protocol, results.done())):
+        record["versions"]["detector_weights"] = "0123456789abcdef"  # as if others perceived it
+        results.append(record)
+    before = out.read_bytes()
+    task = ["--methods", "ffreplan", "--scenes", "s1", "--entropies", "0.3", "--runs", "1"]
+    refused = run_cli("bench", *task, "--sim", "pybullet", "--perception", "detector", "-o", out)
+    assert refused.returncode == 31, refused.stderr
+    assert refused.stderr.count("\n") == 1 and str(out) in refused.stderr
+    assert "0123456789abcdef" in refused.stderr and out.read_bytes() == before
+    synthetic = run_cli("bench", *task, "--weights", "w.pt", "-o", tmp_path / "other.jsonl")
+    assert synthetic.returncode == 2 and "--weights needs --perception" in synthetic.stderr
+
+
 def _small_results(tmp_path):
     protocol = ExperimentProtocol(methods=("lesample", "ffreplan", "pomcp-er"), scenes=("s1",),
                         entropies=(0.3, 0.7), runs=1, noises=("smooth", "calibrated"))

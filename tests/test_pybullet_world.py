@@ -14,6 +14,7 @@ import pytest
 from dataclasses import replace
 
 from lesample import errors
+from lesample.detector.net import weights_digest
 from lesample.domains.grocery import Action
 from lesample.errors import FormatError, NoDisplay
 from lesample.loop.runner import EpisodeConfig, run_episode
@@ -279,6 +280,7 @@ def test_a_20_item_episode_packs_every_item_physically():
     result = record.result
     assert result["success"], (result["stop_reason"], result["arrangement_errors"])
     assert result["items_packed"] == 20 and result["arrangement_errors"] == []
+    assert record.versions["detector_weights"] == weights_digest()  # which weights perceived
 
 
 @pytest.mark.slow

@@ -7,8 +7,9 @@ import time
 
 import click
 
-from lesample.cli.common import (MAX_SECONDS, OUTPUT, Finite, exit_codes, fd_option, list_option,
-                                 perception_option, sim_option, world_perception)
+from lesample.cli.common import (MAX_SECONDS, OUTPUT, Finite, detector_weights, exit_codes,
+                                 fd_option, list_option, perception_option, sim_option,
+                                 weights_option, world_perception)
 from lesample.core.entropy import NOISE_MODELS
 from lesample.errors import LesampleError
 from lesample.loop.episode import RECOVERIES
@@ -54,6 +55,7 @@ class SceneName(click.ParamType):
               show_default=True, help="Episode time limit in seconds (the paper's 15 minutes).")
 @sim_option("symbolic")
 @perception_option("synthetic")
+@weights_option
 @fd_option
 @click.option("--search", default=None,
               help="Fast Downward search string for every method [default: lazy greedy FF; "
@@ -70,13 +72,15 @@ class SceneName(click.ParamType):
 @click.option("-o", "--output", type=OUTPUT, required=True,
               help="Results file (JSON lines), appended to; a file that is not one is refused.")
 def bench(methods, scenes, preset, entropies, noise, wrong_tops, recoveries, runs, timeout, sim,
-          perception, fd, search, plan_time_limit, workers, ray_address, options,
+          perception, weights, fd, search, plan_time_limit, workers, ray_address, options,
           output) -> None:
     """Run every method on every task of the protocol, each episode once.
 
     Each finished episode is appended at once to OUTPUT as one JSON line (the run record with
     its seed, configuration and versions). Rerunning the same command skips the episodes
-    OUTPUT already holds, so an interrupted bench loses nothing.
+    OUTPUT already holds, so an interrupted bench loses nothing. Episodes perceived with
+    other detector weights (each record names its weights' digest) are not mixed into one
+    OUTPUT: that is an error.
 
     \b
     Examples:
@@ -88,7 +92,9 @@ def bench(methods, scenes, preset, entropies, noise, wrong_tops, recoveries, run
     from lesample.loop.planning import PlannerOptions
 
     perception = world_perception(sim, perception)
+    digest = detector_weights(perception, weights)
     protocol = ExperimentProtocol(runs=runs, timeout=timeout, sim=sim, perception=perception,
+                        weights=weights,
                         planner=PlannerOptions(inprocess=fd == "inprocess", search=search,
                                                time_limit=plan_time_limit),
                         noises=noise, wrong_tops=wrong_tops or (None,), recoveries=recoveries,
@@ -99,6 +105,8 @@ def bench(methods, scenes, preset, entropies, noise, wrong_tops, recoveries, run
     if scenes:
         protocol.scenes = scenes
     results = ResultsFile(output)
+    if digest is not None:
+        results.same_weights(digest)
     todo = pending(protocol, results.done())
     total = len(protocol.episodes())
     click.echo(f"bench: {total - len(todo)} of {total} episodes already in {output}; "

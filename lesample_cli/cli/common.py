@@ -164,6 +164,26 @@ def perception_option(default: str | None):
                              + choices_help(DETECTORS))
 
 
+weights_option = click.option(
+    "--weights", default=None, metavar="FILE",
+    help="The image detector's weights (default: the shipped ones); with --perception "
+         + " or ".join(n for n, e in DETECTORS.items() if e.weights) + ".")
+
+
+def detector_weights(perception: str, weights: str | None) -> str | None:
+    """The digest of the weights ``perception`` will use (None for a perception without
+    weights), the file loaded and checked first, so a bad one is one error before any
+    episode; ``--weights`` with a perception that takes none is a usage error."""
+    if not DETECTORS[perception].weights:
+        if weights is not None:
+            raise click.UsageError(f"--weights needs --perception "
+                                   + " or ".join(n for n, e in DETECTORS.items() if e.weights))
+        return None
+    from lesample.detector.model import ImageDetector
+
+    return ImageDetector(weights=weights).digest
+
+
 fd_option = click.option("--fd", type=click.Choice(["inprocess", "driver"]), default="inprocess",
                          show_default=True,
                          help="inprocess: the task prepared in this process (the grocery task "

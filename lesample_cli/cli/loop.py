@@ -7,10 +7,11 @@ from pathlib import Path
 import click
 from rich.console import Console
 
-from lesample.cli.common import (MAX_SECONDS, OUTPUT, PLANNER_CODES, Finite, entropy_option,
-                                 exit_codes, fd_option, method_option, noise_option,
+from lesample.cli.common import (MAX_SECONDS, OUTPUT, PLANNER_CODES, Finite, detector_weights,
+                                 entropy_option, exit_codes, fd_option, method_option, noise_option,
                                  perception_option, recovery_option, seed_option, sim_option,
-                                 view_options, world_options, world_perception, wrong_top_option)
+                                 view_options, weights_option, world_options, world_perception,
+                                 wrong_top_option)
 from lesample.errors import GoalNotReached
 from lesample.fileio import STDIO, dump_json, write_text
 from lesample.loop.planning import PlannerOptions
@@ -26,6 +27,7 @@ from lesample.loop.planning import PlannerOptions
 @seed_option
 @sim_option("pybullet")
 @perception_option(None)
+@weights_option
 @click.option("--timeout", type=Finite(min=0, min_open=True, max=MAX_SECONDS), default=900.0,
               show_default=True,
               help="Seconds of episode time (planning + motion planning + robot time), and of "
@@ -51,7 +53,8 @@ from lesample.loop.planning import PlannerOptions
 @view_options
 @click.option("--quiet", "-q", is_flag=True, help="Only the summary.")
 def loop(scene: str, entropy: float, method: str, noise: str, wrong_top: float | None,
-         recovery: str, seed: int, sim: str, perception: str | None, timeout: float,
+         recovery: str, seed: int, sim: str, perception: str | None, weights: str | None,
+         timeout: float,
          plan_time_limit: float | None, translator: str, json_out: str | None,
          calibration: str | None, search: str | None, alias: str | None, driver: str | None,
          fd: str, gui: bool, record: str | None, snapshot: str | None, quiet: bool) -> None:
@@ -71,13 +74,15 @@ def loop(scene: str, entropy: float, method: str, noise: str, wrong_top: float |
     from lesample.loop.runner import EpisodeConfig, run_episode
 
     perception = world_perception(sim, perception)
+    detector_weights(perception, weights)
     sim_options = world_options(sim, gui=gui, record=record, snapshot=snapshot, seed=seed)
     planner = PlannerOptions(search=search, alias=alias, driver=driver,
                              inprocess=fd == "inprocess", time_limit=plan_time_limit,
                              translator=translator)
     config = EpisodeConfig(scene=scene, entropy=entropy, method=method, noise=noise, seed=seed,
                            wrong_top=wrong_top, recovery=recovery, sim=sim,
-                           perception=perception, timeout=timeout, planner=planner,
+                           perception=perception, weights=weights, timeout=timeout,
+                           planner=planner,
                            sim_options=sim_options,
                            method_options=_calibration_options(method, calibration))
     if quiet:

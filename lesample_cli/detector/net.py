@@ -102,6 +102,17 @@ class Classifier:
         torch.save(data, path if hasattr(path, "write") else str(path))
 
 
+def weights_digest(path: str | Path | None = None) -> str:
+    """The first 16 hex digits of the SHA-256 of a weights file (the shipped one when
+    ``path`` is None): which weights a run perceived with, in its record."""
+    import hashlib
+
+    source = str(path or SHIPPED_WEIGHTS)
+    require_file(source, "weights file")
+    with open(source, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()[:16]
+
+
 def load_classifier(path: str | Path | None = None,
                     classes: tuple[str, ...] | None = None) -> Classifier:
     """Read a weights file (the shipped one when ``path`` is None); FileError / FormatError

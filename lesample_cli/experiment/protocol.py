@@ -54,6 +54,7 @@ class ExperimentProtocol:
     timeout: float = 900.0
     sim: str = "symbolic"
     perception: str = "synthetic"
+    weights: str | None = None  # an image detector's weights file (None: the shipped ones)
     planner: PlannerOptions = field(default_factory=PlannerOptions)
     method_options: dict[str, dict[str, Any]] = field(default_factory=dict)
 
@@ -75,7 +76,8 @@ class ExperimentProtocol:
         return EpisodeConfig(scene=spec.scene, entropy=spec.entropy, method=spec.method,
                              noise=spec.noise, seed=spec.seed, wrong_top=spec.wrong_top,
                              recovery=spec.recovery, sim=self.sim,
-                             perception=self.perception, timeout=self.timeout,
+                             perception=self.perception, weights=self.weights,
+                             timeout=self.timeout,
                              planner=self.planner, sim_options=sim_options,
                              method_options=dict(self.method_options.get(spec.method, {})))
 

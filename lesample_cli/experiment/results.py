@@ -215,6 +215,17 @@ class ResultsFile:
         self.repair()
         return keys
 
+    def same_weights(self, digest: str) -> None:
+        """Refuse (FormatError) to go on with episodes perceived through the detector weights
+        ``digest`` in a file whose episodes name other weights; records from before the
+        digest was kept say nothing, and are taken as they are."""
+        other = sorted({r.get("versions", {}).get("detector_weights") for r in self.load()}
+                       - {None, digest})
+        if other:
+            raise FormatError(f"holds episodes perceived with other detector weights "
+                              f"({', '.join(other)}; these are {digest}): write to another "
+                              "file", source=self.name)
+
     def append(self, record: dict[str, Any]) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         try:

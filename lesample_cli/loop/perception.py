@@ -40,6 +40,7 @@ class Detector(Protocol):
 class DetectorEntry:
     factory: str  # "module:attribute" of a class taking no arguments
     help: str
+    weights: bool = False  # it also takes ``weights=``, a weights file (``--weights``)
 
 
 DETECTORS: dict[str, DetectorEntry] = {
@@ -47,10 +48,11 @@ DETECTORS: dict[str, DetectorEntry] = {
                                "the simulated detector (reads the scene, as a sensor model must)"),
     "detector": DetectorEntry("lesample.detector.model:ImageDetector",
                               "the trained segmenter finds the instances in the head camera's "
-                              "RGB-D, the trained CNN names them"),
+                              "RGB-D, the trained CNN names them", weights=True),
     "detector-masks": DetectorEntry("lesample.detector.model:MaskedImageDetector",
                                     "the trained CNN on the head camera's images, cut by the "
-                                    "simulator's instance masks (perfect segmentation)"),
+                                    "simulator's instance masks (perfect segmentation)",
+                                    weights=True),
 }
 
 

@@ -31,6 +31,7 @@ class EpisodeConfig:
     recovery: str = "hold"  # after a failed Validate: "hold" or "put-back" (loop/episode.py)
     sim: str = "symbolic"
     perception: str = "synthetic"
+    weights: str | None = None  # an image detector's weights file (None: the shipped ones)
     timeout: float = 900.0
     max_failures: int = 5  # failed actions in a row that end an episode
     planner: PlannerOptions = field(default_factory=PlannerOptions)
@@ -51,7 +52,9 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> RunReco
     try:
         ctx = MethodContext(planner, catalogue, np.random.default_rng(int(method_seed)),
                             dict(config.method_options), planner.deadline)
-        episode = Episode(world, detector(config.perception)(), method(config.method)(ctx),
+        perceiver = detector(config.perception)(**({"weights": config.weights}
+                                                    if config.weights else {}))
+        episode = Episode(world, perceiver, method(config.method)(ctx),
                           catalogue,
                           PerceptionSettings(config.entropy, config.noise, int(perception_seed),
                                              scene.box_slots, config.wrong_top),
@@ -72,5 +75,13 @@ def run_episode(config: EpisodeConfig, on_event: Event | None = None) -> RunReco
     return RunRecord(method=config.method, scene=scene.name, entropy=config.entropy,
                      noise=config.noise, seed=config.seed, wrong_top=config.wrong_top,
                      recovery=config.recovery, sim=config.sim, perception=config.perception,
-                     result=result.to_dict(), config=config.to_dict(), versions=versions(),
+                     result=result.to_dict(), config=config.to_dict(),
+                     versions={**versions(), **_weights(perceiver)},
                      lesample=lesample.__version__, scene_path=resolve(config.scene))
+
+
+def _weights(perceiver) -> dict[str, str]:
+    """An image detector's weights, by digest (``detector.net.weights_digest``): the record
+    says which weights it perceived with."""
+    digest = getattr(perceiver, "digest", None)
+    return {"detector_weights": digest} if digest else {}
