@@ -117,3 +117,18 @@ def test_wasted_actions_count_for_packed_episodes_only(tmp_path):
     with pytest.raises(FormatError) as err:
         ResultsFile(path).runs()
     assert "result.wasted_actions" in str(err.value)
+
+
+def test_the_report_names_the_detector_weights_its_episodes_perceived_with():
+    """The protocol sentence names each record's weights digest, and the command that asks
+    for the same episodes again passes their weights file."""
+    from lesample.report.document import bench_command, protocol_sentence
+
+    plain = _record("lesample", 0, 100.0, 0)
+    mine = _record("lesample", 1, 100.0, 0)
+    mine.versions = {"detector_weights": "0123456789abcdef"}
+    mine.config = {"sim": "pybullet", "perception": "detector", "weights": "mine.pt"}
+    assert "(detector weights 0123456789abcdef)" in protocol_sentence([plain, mine])
+    assert "detector weights" not in protocol_sentence([plain])
+    assert "--perception detector --weights mine.pt --fd" in bench_command([mine], "r.jsonl")
+    assert "--weights" not in bench_command([plain], "r.jsonl")

@@ -49,11 +49,14 @@ def protocol_sentence(records: list[RunRecord]) -> str:
     runs = sorted({r.run or 0 for r in records})
     sims = sorted({r.sim for r in records})
     items = sorted({int(r.values["items_total"]) for r in data})
+    weights = sorted({r.versions.get("detector_weights") for r in records} - {None})
+    seen_by = f" (detector weights {', '.join(weights)})" if weights else ""
     return (f"Protocol as run: methods {', '.join(ordered_methods(data))}; scenes "
             f"{', '.join(sorted({r.scene for r in records}))} ({'/'.join(map(str, items))} items); "
             f"H {', '.join(f'{h:g}' for h in entropies(data))}; conditions "
             f"{', '.join(noises(data))}; {len(runs)} run(s) per task; simulator "
-            f"{', '.join(sims)}, perception {', '.join(sorted({r.perception for r in records}))}.")
+            f"{', '.join(sims)}, perception {', '.join(sorted({r.perception for r in records}))}"
+            f"{seen_by}.")
 
 
 def bench_command(records: list[RunRecord], output: str) -> str:
@@ -74,6 +77,7 @@ def bench_command(records: list[RunRecord], output: str) -> str:
     parts += [
              f"--timeout {config.get('timeout', 900):g}", f"--sim {config.get('sim', 'symbolic')}",
              f"--perception {config.get('perception', 'synthetic')}",
+             *([f"--weights {config['weights']}"] if config.get("weights") else []),
              f"--fd {'inprocess' if config.get('planner', {}).get('inprocess') else 'driver'}",
              f"-o {output}"]
     return " ".join(parts)
