@@ -130,6 +130,20 @@ def test_training_is_reproducible_from_its_seed():
     assert not all(torch.equal(a, b) for a, b in zip(_state(first), _state(other)))
 
 
+def test_training_says_when_this_cpu_cannot_reproduce_the_shipped_weights():
+    """Segmenters trained in another precision than the shipped weights' differ: a note says
+    so before training; none where they are the same (weights that do not say: bfloat16)."""
+    from lesample.detector.train import precision_note
+
+    bf16, f32 = {"seg_precision": "bfloat16 autocast"}, {"seg_precision": "float32"}
+    assert precision_note(bf16, native=True) is None and precision_note({}, native=True) is None
+    assert precision_note(f32, native=False) is None
+    note = precision_note(bf16, native=False)
+    assert "in float32, slower" in note and "other weights" in note
+    assert "in bfloat16 autocast;" in precision_note(f32, native=True)
+    assert precision_note(load_classifier().meta, native=True) is None  # shipped: bfloat16
+
+
 def test_a_segmenter_trained_with_class_maps_saves_loads_and_segments(tmp_path):
     """``train-detector --class-maps``: one class map per catalogue class beside the four
     maps, kept by the weights file and used by the decoding."""

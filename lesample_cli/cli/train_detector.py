@@ -39,8 +39,9 @@ def train_detector(seed: int, output: str, scenes: int | None, epochs: int | Non
     """Train the detector (instance segmenter and classifier) on pybullet renders of random
     grocery clutter, or its classifier on your own labelled images (--data).
 
-    With the defaults this reproduces the shipped weights from --seed 0 (about 10 to 20
-    minutes on two shared CPU cores).
+    With the defaults this reproduces the shipped weights from --seed 0 on a CPU with native
+    bfloat16 (about 17 minutes on two cores); on one without, the segmenter trains in float32,
+    slower, and gives other weights (it says so first).
 
     \b
     Example:  lesample train-detector --seed 0 -o weights.pt
@@ -65,13 +66,17 @@ def train_detector(seed: int, output: str, scenes: int | None, epochs: int | Non
     if class_map or camera_file or base:
         raise click.UsageError("--classes, --camera and --base go with --data")
 
-    from lesample.detector.train import TrainConfig, train
+    from lesample.detector.net import load_classifier
+    from lesample.detector.train import TrainConfig, precision_note, train
 
     cfg = TrainConfig(seed=seed, workers=workers, seg_class_maps=class_maps)
     if scenes is not None:
         cfg = replace(cfg, train_scenes=scenes, val_scenes=max(10, scenes // 10))
     if epochs is not None:
         cfg = replace(cfg, epochs=epochs)
+    note = precision_note(load_classifier().meta)
+    if note:
+        click.echo(f"note: {note}", err=True)
     classifier = train(cfg, log=lambda line: click.echo(line, err=True))
     classifier.save_checked(output)
     click.echo(f"wrote {output}", err=True)

@@ -49,6 +49,21 @@ class TrainConfig:
     seg_class_maps: bool = False
 
 
+def precision_note(shipped: dict, native: bool | None = None) -> str | None:
+    """What to tell someone about to train here whose segmenter will train in another
+    precision than the shipped weights' (``shipped``: their metadata; ``native``: whether
+    this CPU has native bfloat16, ``segment.native_bf16()`` by default), or None."""
+    native = segment.native_bf16() if native is None else native
+    here = "bfloat16 autocast" if native else "float32"
+    there = shipped.get("seg_precision", "bfloat16 autocast")  # before it was recorded: bf16
+    if here == there:
+        return None
+    slower = "" if native else ", slower (the defaults: about 23 minutes on 2 cores, not 17)"
+    return (f"this CPU trains the segmenter in {here}{slower}; the shipped weights were "
+            f"trained in {there}, so the same seed gives other weights, as good on held-out "
+            "renders (docs/perception.md, Training)")
+
+
 def _render_chunk(job: tuple[str, int, int, int, int, int]):
     """Crops of every visible item, and the segmenter's samples of the first ``with_seg``
     scenes, from one rendering of scenes ``start .. start + count - 1``."""
