@@ -164,10 +164,11 @@ def perception_option(default: str | None):
                              + choices_help(DETECTORS))
 
 
+_WEIGHTED = " or ".join(n for n, e in DETECTORS.items() if e.weights)  # take --weights
 weights_option = click.option(
     "--weights", default=None, metavar="FILE",
-    help="The image detector's weights (default: the shipped ones); with --perception "
-         + " or ".join(n for n, e in DETECTORS.items() if e.weights) + ".")
+    help=f"The image detector's weights (default: the shipped ones); with --perception "
+         f"{_WEIGHTED}.")
 
 
 def detector_weights(perception: str, weights: str | None) -> str | None:
@@ -176,8 +177,7 @@ def detector_weights(perception: str, weights: str | None) -> str | None:
     episode; ``--weights`` with a perception that takes none is a usage error."""
     if not DETECTORS[perception].weights:
         if weights is not None:
-            raise click.UsageError(f"--weights needs --perception "
-                                   + " or ".join(n for n, e in DETECTORS.items() if e.weights))
+            raise click.UsageError(f"--weights needs --perception {_WEIGHTED}")
         return None
     from lesample.detector.model import ImageDetector
 

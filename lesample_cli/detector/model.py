@@ -26,7 +26,7 @@ from lesample.detector import camera, geometry, segment
 from lesample.detector.camera import Frame
 from lesample.detector.crops import crops, min_pixels
 from lesample.detector.inputs import Capture
-from lesample.detector.net import load_classifier, weights_digest
+from lesample.detector.net import load_classifier
 from lesample.errors import FormatError
 from lesample.loop.perception import Detection
 from lesample.sim import layout
@@ -53,7 +53,7 @@ class ImageDetector:
         self.classifier = load_classifier(weights, self.catalogue.names)
         self.segmenter = self.classifier.segmenter
         self.weights = weights
-        self.digest = weights_digest(weights)
+        self.digest = self.classifier.digest
         if self.segmenter is None:
             raise FormatError("weights hold no segmenter (retrain: lesample train-detector)",
                               source=str(weights or "shipped weights"))

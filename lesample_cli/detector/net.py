@@ -56,10 +56,12 @@ class Classifier:
     """A trained CropNet with its temperature, in eval mode."""
 
     def __init__(self, net: CropNet, classes: tuple[str, ...], temperature: float = 1.0,
-                 meta: dict[str, Any] | None = None, segmenter: Any = None):
+                 meta: dict[str, Any] | None = None, segmenter: Any = None,
+                 digest: str | None = None):
         self.net, self.classes, self.temperature = net.eval(), classes, temperature
         self.meta = meta or {}
         self.segmenter = segmenter  # the instance segmenter trained with it (segment.Segmenter)
+        self.digest = digest  # of the weights file it was read from (``weights_digest``)
 
     @torch.no_grad()
     def probabilities(self, patches: np.ndarray, features: np.ndarray) -> np.ndarray:
@@ -105,22 +107,28 @@ class Classifier:
 def weights_digest(path: str | Path | None = None) -> str:
     """The first 16 hex digits of the SHA-256 of a weights file (the shipped one when
     ``path`` is None): which weights a run perceived with, in its record."""
-    import hashlib
-
     source = str(path or SHIPPED_WEIGHTS)
     require_file(source, "weights file")
-    with open(source, "rb") as f:
-        return hashlib.sha256(f.read()).hexdigest()[:16]
+    return _digest(Path(source).read_bytes())
+
+
+def _digest(raw: bytes) -> str:
+    import hashlib
+
+    return hashlib.sha256(raw).hexdigest()[:16]
 
 
 def load_classifier(path: str | Path | None = None,
                     classes: tuple[str, ...] | None = None) -> Classifier:
     """Read a weights file (the shipped one when ``path`` is None); FileError / FormatError
     name the file when it is missing, not a weights file, or does not fit the catalogue."""
+    import io
+
     source = str(path or SHIPPED_WEIGHTS)
     require_file(source, "weights file")
+    raw = Path(source).read_bytes()  # once: loaded, and its digest
     try:
-        data = torch.load(source, map_location="cpu", weights_only=True)
+        data = torch.load(io.BytesIO(raw), map_location="cpu", weights_only=True)
     except Exception as err:  # torch raises many kinds for a corrupt file
         raise FormatError(f"not a torch weights file ({type(err).__name__})", source=source) from None
     check_header(data, FORMAT, VERSION, source, "lesample detector weights file")
@@ -136,8 +144,9 @@ def load_classifier(path: str | Path | None = None,
     except (RuntimeError, KeyError, TypeError) as err:
         first = str(err).strip().splitlines()[0][:160]
         raise FormatError(f"weights do not fit the network: {first}", source=source) from None
-    return Classifier(net, names, float(data.get("temperature", 1.0)), dict(data.get("meta") or {}),
-                      _segmenter(data.get("segmenter"), source, dict(data.get("meta") or {})))
+    meta = dict(data.get("meta") or {})
+    return Classifier(net, names, float(data.get("temperature", 1.0)), meta,
+                      _segmenter(data.get("segmenter"), source, meta), _digest(raw))
 
 
 def _segmenter(data: Any, source: str, meta: dict):

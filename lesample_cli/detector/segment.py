@@ -549,6 +549,15 @@ def to_full(low: np.ndarray, shape: tuple[int, int], obj_full: np.ndarray,
     return (low[rows][:, cols] * obj_full).astype(np.int32)
 
 
+BF16, FLOAT32 = "bfloat16 autocast", "float32"  # how a segmenter trained: meta["seg_precision"]
+
+
+def trained_precision(meta: dict) -> str:
+    """The precision weights' segmenter was trained in (weights that do not say: bfloat16,
+    as every one before 2026-12-18 was)."""
+    return meta.get("seg_precision", BF16)
+
+
 def native_bf16() -> bool:
     """Whether this CPU does bfloat16 arithmetic natively (AMX or AVX512-BF16). There the
     segmenter trains, and runs, in bfloat16 autocast on channels-last tensors (a training
@@ -572,10 +581,8 @@ class Segmenter:
     def __init__(self, net: SegNet, meta: dict | None = None, mirror: bool = True,
                  bf16: bool | None = None):
         self.net, self.meta, self.mirror = net.eval(), dict(meta or {}), mirror
-        if bf16 is None:
-            trained = self.meta.get("seg_precision", "bfloat16 autocast")
-            bf16 = native_bf16() and trained.startswith("bfloat16")
-        self.bf16 = bf16
+        self.bf16 = native_bf16() and trained_precision(self.meta) == BF16 \
+            if bf16 is None else bf16
         self.fast = for_inference(self.net)
         if self.bf16:
             self.fast = self.fast.to(memory_format=torch.channels_last)

@@ -54,8 +54,8 @@ def precision_note(shipped: dict, native: bool | None = None) -> str | None:
     precision than the shipped weights' (``shipped``: their metadata; ``native``: whether
     this CPU has native bfloat16, ``segment.native_bf16()`` by default), or None."""
     native = segment.native_bf16() if native is None else native
-    here = "bfloat16 autocast" if native else "float32"
-    there = shipped.get("seg_precision", "bfloat16 autocast")  # before it was recorded: bf16
+    here = segment.BF16 if native else segment.FLOAT32
+    there = segment.trained_precision(shipped)
     if here == there:
         return None
     slower = "" if native else ", slower (the defaults: about 23 minutes on 2 cores, not 17)"

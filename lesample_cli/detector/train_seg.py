@@ -20,8 +20,8 @@ import torch
 from torch import nn
 
 from lesample.detector.scenes import SegSet
-from lesample.detector.segment import (IN_CHANNELS, SegNet, Segmenter, native_bf16,
-                                       steps_along_rows, vote_norm)
+from lesample.detector.segment import (BF16, FLOAT32, IN_CHANNELS, SegNet, Segmenter,
+                                       native_bf16, steps_along_rows, vote_norm)
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
 VOTE_WEIGHT = 0.25  # of the votes' loss (Huber, on object pixels) beside the maps' BCE
@@ -162,5 +162,5 @@ def _train(data: SegSet, cfg, log: Callable[[str], None], classes: int) -> Segme
             "seg_width": cfg.seg_width, "seg_scale": cfg.seg_scale, "seg_batch": cfg.seg_batch,
             "seg_crop": cfg.seg_crop, "seg_class_maps": classes,
             "seg_seconds": round(time.perf_counter() - tick, 1),
-            "seg_precision": "bfloat16 autocast" if bf16 else "float32"}
+            "seg_precision": BF16 if bf16 else FLOAT32}
     return Segmenter(net.to(memory_format=torch.contiguous_format).eval(), meta)
