@@ -437,7 +437,8 @@ def test_the_height_steps_mark_an_occluding_edge_not_a_steep_face():
 
 def test_steps_found_once_per_scene_are_each_crops_own():
     """Training finds a scene's steps once; each crop's, cut from them and found again along
-    the crop's border, are bit for bit what ``height_steps`` finds in the crop itself."""
+    the crop's border, are bit for bit what ``height_steps`` finds in the crop itself, cut
+    mirrored too."""
     from lesample.detector import segment, train_seg
 
     rng = np.random.default_rng(0)
@@ -452,9 +453,12 @@ def test_steps_found_once_per_scene_are_each_crops_own():
     assert across.any() and down.any()
     corners = [(0, 0), (96 - 48, 128 - 48), (0, 128 - 48), (96 - 48, 0)]
     corners += [(int(rng.integers(0, 49)), int(rng.integers(0, 81))) for _ in range(40)]
-    for y, x in corners:
-        crop = height[y:y + 48, x:x + 48].astype(np.float32)
-        assert np.array_equal(train_seg.crop_steps(packed, crop, y, x), segment.height_steps(crop))
+    crops = np.stack([height[y:y + 48, x:x + 48] for y, x in corners]).astype(np.float32)
+    cut = np.stack([packed[y:y + 48, x:x + 48] for y, x in corners])
+    assert np.array_equal(train_seg.crops_steps(cut, crops), segment.height_steps(crops))
+    mirrored = crops[:, :, ::-1]  # as a mirrored crop is cut
+    assert np.array_equal(train_seg.crops_steps(cut[:, :, ::-1], mirrored),
+                          segment.height_steps(np.ascontiguousarray(mirrored)))
 
 
 def test_the_segmenter_folds_the_image_inside_its_first_convolution():

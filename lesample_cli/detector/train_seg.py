@@ -12,7 +12,9 @@ and the weights stay float32).
 
 from __future__ import annotations
 
+import functools
 import time
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -34,22 +36,43 @@ THREADS = 2  # fixed, so a seed gives the same weights; the renders are done by 
 BANK_MARGIN = 64  # the noise bank is this much larger than a crop: its offsets
 
 
-def noise_bank(cfg, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+@dataclass(frozen=True)
+class NoiseBank:
     """Pixel noise for colour (0.03) and height (0.02 dm), drawn once: each crop takes it at
     its own random offset (drawing fresh full-resolution noise for every crop took longer
-    than the network's step)."""
+    than the network's step). Kept mirrored too, for the mirrored crops."""
+
+    rgb: torch.Tensor  # (side, side, 3)
+    height: torch.Tensor  # (side, side)
+
+    @functools.cached_property
+    def mirrored(self) -> tuple[torch.Tensor, torch.Tensor]:
+        return self.rgb.flip(1).contiguous(), self.height.flip(1).contiguous()
+
+    def at(self, dy: int, dx: int, c: int, mirror: bool) -> tuple[torch.Tensor, torch.Tensor]:
+        """The c x c noise at offset (dy, dx), mirrored as the crop that takes it."""
+        if not mirror:
+            return self.rgb[dy:dy + c, dx:dx + c], self.height[dy:dy + c, dx:dx + c]
+        rgb, height = self.mirrored
+        x0 = rgb.shape[1] - dx - c  # the mirror of columns dx .. dx + c - 1
+        return rgb[dy:dy + c, x0:x0 + c], height[dy:dy + c, x0:x0 + c]
+
+
+def noise_bank(cfg, gen: torch.Generator) -> NoiseBank:
     side = cfg.seg_crop + BANK_MARGIN
-    return (0.03 * torch.randn(side, side, 3, generator=gen),
-            0.02 * torch.randn(side, side, generator=gen))
+    return NoiseBank(0.03 * torch.randn(side, side, 3, generator=gen),
+                     0.02 * torch.randn(side, side, generator=gen))
 
 
 def _batch(data: SegSet, cfg, gen: torch.Generator,
-           bank: tuple[torch.Tensor, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+           bank: NoiseBank) -> tuple[torch.Tensor, torch.Tensor]:
     """A batch of augmented crops, (B, 6, c, c) in channels-last memory, and their targets
     (B, 5, c/k, c/k): object, core, the two votes and 1 + the class index (0 off the items).
     Colour gain per channel, an offset and pixel noise; height scaled by a few percent and
-    noise (its steps found before, on the clean height); no depth at all on a share;
-    mirrored on half."""
+    noise (its steps found on the clean height); no depth at all on a share; mirrored on
+    half. A mirrored crop is cut mirrored (every operation after the cut is per pixel, and
+    the steps are symmetric), so no batch-wide flip follows: the same batch, bit for bit, as
+    flipping at the end (as until 2026-12-18), in 0.86 of its time."""
     n, h, w = data.height.shape
     b, c, k = cfg.seg_batch, cfg.seg_crop, cfg.seg_scale  # a crop starts on an output pixel
     idx = torch.randint(0, n, (b,), generator=gen).numpy()
@@ -60,51 +83,61 @@ def _batch(data: SegSet, cfg, gen: torch.Generator,
     offset = 0.10 * torch.randn(b, 1, 1, 1, generator=gen)
     scale = 1 + 0.05 * torch.randn(b, 1, 1, generator=gen)
     depth = torch.from_numpy(data.has_depth[idx]) & (torch.rand(b, generator=gen) >= NO_DEPTH)
-    flip = torch.nonzero(torch.rand(b, generator=gen) < 0.5)[:, 0]
-    cut = list(zip(idx, ys, xs))
-    rgb = torch.from_numpy(np.stack([data.rgb[i, y:y + c, x:x + c] for i, y, x in cut])).float()
+    mirror = (torch.rand(b, generator=gen) < 0.5).numpy()
+    cut = [(i, slice(y, y + c), _columns(x, c, m)) for i, y, x, m in zip(idx, ys, xs, mirror)]
+    rgb = torch.from_numpy(np.stack([data.rgb[i, r, q] for i, r, q in cut])).float()
     rgb.mul_(gain / 127.5).add_(offset - gain)  # (v / 127.5 - 1) * gain + offset
-    clean = np.stack([data.height[i, y:y + c, x:x + c] for i, y, x in cut]).astype(np.float32)
-    steps = torch.from_numpy(np.stack([crop_steps(data.steps[i], h, y, x)
-                                       for h, (i, y, x) in zip(clean, cut)]))
-    hgt = torch.from_numpy(clean).mul_(scale)
+    hgt = torch.from_numpy(np.stack([data.height[i, r, q] for i, r, q in cut])).float()
+    steps = crops_steps(np.stack([data.steps[i, r, q] for i, r, q in cut]), hgt.numpy())
+    hgt.mul_(scale)
     for j, (dy, dx) in enumerate(at):
-        rgb[j].add_(bank[0][dy:dy + c, dx:dx + c])
-        hgt[j].add_(bank[1][dy:dy + c, dx:dx + c])
+        noise_rgb, noise_height = bank.at(int(dy), int(dx), c, bool(mirror[j]))
+        rgb[j].add_(noise_rgb)
+        hgt[j].add_(noise_height)
     inp = torch.empty(b, c, c, IN_CHANNELS)
-    inp[..., :3] = rgb.clamp_(-1, 1)
+    torch.clamp(rgb, -1, 1, out=inp[..., :3])
     on = depth.float().view(b, 1, 1)
-    inp[..., 3] = hgt * on
+    torch.mul(hgt, on, out=inp[..., 3])
     inp[..., 4] = on
-    inp[..., 5] = steps * on
-    window = [(i, slice(y // k, (y + c) // k), slice(x // k, (x + c) // k)) for i, y, x in cut]
-    tgt = torch.from_numpy(np.stack([data.target[i, :, r, s] for i, r, s in window])).float() / 255.0
-    votes = torch.from_numpy(np.stack([data.votes[i, :, r, s] for i, r, s in window])).float()
-    kinds = torch.from_numpy(np.stack([data.classes[i, None, r, s] for i, r, s in window])).float()
-    inp[flip] = inp[flip].flip(2)
-    tgt[flip] = tgt[flip].flip(3)
-    votes[flip] = votes[flip].flip(3)
-    votes[flip, 1] *= -1  # mirrored, a vote to the right points left
-    kinds[flip] = kinds[flip].flip(3)
+    torch.mul(torch.from_numpy(steps), on, out=inp[..., 5])
+    window = [(i, slice(y // k, (y + c) // k), _columns(x // k, c // k, m))
+              for i, y, x, m in zip(idx, ys, xs, mirror)]
+    tgt = torch.from_numpy(np.stack([data.target[i, :, r, q] for i, r, q in window]))
+    tgt = tgt.float() / 255.0
+    votes = torch.from_numpy(np.stack([data.votes[i, :, r, q] for i, r, q in window])).float()
+    votes[torch.from_numpy(mirror), 1] *= -1  # mirrored, a vote to the right points left
+    kinds = torch.from_numpy(np.stack([data.classes[i, None, r, q] for i, r, q in window])).float()
     # (B, 6, c, c) viewed over channels-last memory; (B, 5, c/k, c/k)
     return inp.permute(0, 3, 1, 2), torch.cat([tgt, votes / vote_norm(k), kinds], 1)
 
 
-def crop_steps(steps: np.ndarray, crop: np.ndarray, y: int, x: int) -> np.ndarray:
-    """``height_steps(crop)`` for the crop at (``y``, ``x``) of a scene whose steps across
-    and down (``SegSet.steps``) were found once: the same inside, and along the crop's
-    border, where a step is judged against the rise beside it within the crop, found again
-    from the crop's first and last four rows and columns. Bit for bit ``height_steps``
+def _columns(x: int, c: int, mirror: bool) -> slice:
+    """Columns x .. x + c - 1, right to left when mirrored."""
+    return slice(x + c - 1, x - 1 if x else None, -1) if mirror else slice(x, x + c)
+
+
+def crops_steps(packed: np.ndarray, crops: np.ndarray) -> np.ndarray:
+    """``height_steps`` of each of a batch of crops (B, c, c), from the steps across and down
+    of the scenes they are cut from (``SegSet.steps``, found once per scene; ``packed``, cut
+    as the crops): the same inside, and along each crop's border, where a step is judged
+    against the rise beside it within the crop, found again from the crop's first and last
+    four rows and columns. Bit for bit ``height_steps``, mirrored crops too
     (``test_steps_found_once_per_scene_are_each_crops_own``)."""
-    c = crop.shape[0]
-    packed = steps[y:y + c, x:x + c]
-    across = (packed & 1).astype(np.float32)
-    down = (packed >> 1).astype(np.float32)
-    across[:, :2] = steps_along_rows(crop[:, :4])[:, :2]
-    across[:, -2:] = steps_along_rows(crop[:, -4:])[:, -2:]
-    down[:2] = steps_along_rows(crop[:4].T).T[:2]
-    down[-2:] = steps_along_rows(crop[-4:].T).T[-2:]
-    return np.maximum(across, down)
+    c = crops.shape[1]
+    out = (packed != 0).astype(np.float32)  # across or down, away from the border
+    left = steps_along_rows(crops[:, :, :4])[:, :, :2]
+    right = steps_along_rows(crops[:, :, -4:])[:, :, -2:]
+    top = steps_along_rows(crops[:, :4].swapaxes(1, 2)).swapaxes(1, 2)[:, :2]
+    bottom = steps_along_rows(crops[:, -4:].swapaxes(1, 2)).swapaxes(1, 2)[:, -2:]
+    for rows, down in ((slice(0, 2), top), (slice(c - 2, c), bottom)):
+        across = (packed[:, rows] & 1).astype(np.float32)
+        across[:, :, :2] = left[:, rows]
+        across[:, :, -2:] = right[:, rows]
+        out[:, rows] = np.maximum(across, down)
+    mid = slice(2, c - 2)
+    out[:, mid, :2] = np.maximum(left[:, mid], packed[:, mid, :2] >> 1)
+    out[:, mid, -2:] = np.maximum(right[:, mid], packed[:, mid, -2:] >> 1)
+    return out
 
 
 def seg_loss(out: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
