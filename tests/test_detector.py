@@ -145,12 +145,13 @@ def test_training_says_when_this_cpu_cannot_reproduce_the_shipped_weights():
 
 
 def test_a_segmenter_trained_with_class_maps_saves_loads_and_segments(tmp_path):
-    """``train-detector --class-maps``: one class map per catalogue class beside the four
-    maps, kept by the weights file and used by the decoding."""
+    """``train-detector --class-maps --no-item``: one class map per catalogue class beside
+    the four maps, kept by the weights file and used by the decoding; and the classifier's
+    "no item" output, trained on what the segmenter found off the items."""
     from lesample.detector.net import load_classifier
 
     small = dict(train_scenes=6, val_scenes=3, epochs=1, batch=16, workers=1, seg_scenes=6,
-                 seg_steps=4, seg_batch=4, seg_class_maps=True)
+                 seg_steps=4, seg_batch=4, seg_class_maps=True, not_an_item=True)
     trained = train(TrainConfig(seed=3, **small), log=lambda _: None)
     path = tmp_path / "w.pt"
     trained.save(path)
@@ -162,6 +163,94 @@ def test_a_segmenter_trained_with_class_maps_saves_loads_and_segments(tmp_path):
     assert maps.classes.shape == (n,) + maps.core.shape
     assert np.allclose(maps.classes.sum(axis=0), 1.0, atol=1e-4)
     assert loaded.segmenter.segment(rgb, None).instances.shape == rgb.shape[:2]
+    # the classifier's "no item" class, from what the segmenter found off the items
+    assert loaded.not_an_item and loaded.net.head[-1].out_features == n + 1
+    assert loaded.meta["no_item_crops"] > 0 and loaded.meta["no_item_val_crops"] > 0
+
+
+def test_the_no_item_output_stands_apart_from_the_class_confidences(tmp_path, catalogue):
+    """Weights with the "no item" output: the confidences over the classes are those given
+    that the crop is an item (the softmax over the classes' logits alone), the last output is
+    the probability of no item; the weights file keeps it; weights without it give zeros."""
+    from lesample.detector.net import Classifier, CropNet, to_tensors
+
+    n = len(catalogue.names)
+    torch.manual_seed(0)
+    rng = np.random.default_rng(0)
+    patches = rng.integers(0, 255, (5, 32, 32, 4), dtype=np.uint8)
+    feats = rng.uniform(0.02, 0.2, (5, 3)).astype(np.float32)
+    with_none = Classifier(CropNet(n + 1), catalogue.names, 0.7, not_an_item=True)
+    probs, none = with_none.scores(patches, feats)
+    with torch.no_grad():
+        logits = with_none.net(*to_tensors(patches, feats)).double() / 0.7
+    np.testing.assert_allclose(probs, torch.softmax(logits[:, :n], 1).numpy(), atol=1e-12)
+    np.testing.assert_allclose(none, torch.softmax(logits, 1)[:, n].numpy(), atol=1e-12)
+    np.testing.assert_allclose(probs.sum(axis=1), 1.0, atol=1e-12)
+    assert np.all((none > 0) & (none < 1))
+    with_none.save(tmp_path / "none.pt")
+    loaded = load_classifier(tmp_path / "none.pt", catalogue.names)
+    assert loaded.not_an_item
+    np.testing.assert_allclose(loaded.scores(patches, feats)[1], none, atol=1e-12)
+    Classifier(CropNet(n), catalogue.names).save(tmp_path / "items.pt")
+    older = load_classifier(tmp_path / "items.pt", catalogue.names)
+    assert not older.not_an_item and np.all(older.scores(patches, feats)[1] == 0)
+
+
+def test_a_find_off_the_items_is_mined_as_no_item_and_one_on_an_item_is_not():
+    """Mining the classifier's "no item" crops: of two instances a segmenter finds in a
+    render, the one on an item's pixels is not taken, the one on the bare table is, once
+    with depth and once without."""
+    from lesample.detector import scenes, segment
+    from lesample.detector.data import ClutterStage
+    from lesample.detector.train import no_item_crops
+
+    stage = ClutterStage()
+    try:
+        scene = scenes.render_scene(stage, "test", 0, 0)
+    finally:
+        stage.close()
+    items = scene.frame.instances
+    largest = int(np.argmax(np.bincount(items.ravel())[1:])) + 1
+    found = np.where(items == largest, 1, 0).astype(np.int32)
+    bare = np.zeros(items.shape, bool)
+    bare[300:340, 20:80] = True
+    assert not (bare & (items > 0)).any()
+    found[bare] = 2
+
+    class Fixed:  # a segmenter that finds these two instances
+        def segment(self, rgb, height):
+            return segment.Segmentation(found.copy(), 2)
+
+    cut = no_item_crops(Fixed(), scene, label=8)
+    assert len(cut) == 2 and all(label == 8 for _, _, label, _ in cut)
+    assert [pixels for *_, pixels in cut] == [int(bare.sum())] * 2
+
+
+def test_what_the_classifier_takes_for_no_item_is_not_reported(tmp_path, catalogue):
+    """A look reports only what the classifier does not take for no item: the shipped
+    weights given a "no item" output (weights trained with ``--no-item`` have one), its bias
+    set to make it sure, then never."""
+    from lesample.detector.model import ImageDetector
+
+    scene = load_scene(str(write_scene(tmp_path, CLEAR_SCENE, "clear")), catalogue)
+    world = StaticWorld(scene, catalogue)
+    try:
+        detector = ImageDetector(catalogue)
+        seen = {d.id for d in detector.detect(world)}
+        assert seen == {i.id for i in scene.items}
+        last = detector.classifier.net.head[-1]
+        wider = torch.nn.Linear(last.in_features, last.out_features + 1)
+        with torch.no_grad():
+            wider.weight[:-1], wider.bias[:-1] = last.weight, last.bias
+            wider.weight[-1] = 0.0
+            detector.classifier.net.head[-1] = wider
+            detector.classifier.not_an_item = True
+            wider.bias[-1] = 100.0
+            assert detector.detect(world) == []
+            wider.bias[-1] = -100.0
+            assert {d.id for d in detector.detect(world)} == seen
+    finally:
+        world.close()
 
 
 # --- supports from geometry, on synthetic point clouds -------------------------------------
@@ -515,7 +604,7 @@ def test_the_mirrored_look_turns_its_votes_back_and_older_weights_decode_without
     network's input are those of one pass; weights without vote channels (before
     2026-12-15) still load and segment, by their cores alone."""
     from lesample.detector import segment
-    from lesample.detector.net import _segmenter
+    from lesample.detector.net import segmenter_from_record
 
     rgb = np.random.default_rng(0).integers(0, 255, (64, 96, 3), dtype=np.uint8)
     rgb = np.concatenate([rgb, rgb[:, ::-1]], axis=1)  # symmetric left to right
@@ -530,8 +619,9 @@ def test_the_mirrored_look_turns_its_votes_back_and_older_weights_decode_without
     assert np.allclose(mirrored.votes[0], (single.votes[0] + single.votes[0][:, ::-1]) / 2, atol=1e-5)
 
     old = segment.SegNet(8, outputs=2, scale=4, inputs=5)  # as trained before 2026-12-15
-    loaded = _segmenter({"state_dict": old.state_dict(), "width": 8, "input": segment.INPUT},
-                        "old.pt", {})
+    loaded = segmenter_from_record({"state_dict": old.state_dict(), "width": 8,
+                                    "input": segment.INPUT},
+                                   "old.pt", {})
     maps = loaded.maps(rgb, None)
     assert maps.votes is None and maps.core.shape == (64 // 4, 192 // 4)
     assert loaded.segment(rgb, None).instances.shape == rgb.shape[:2]

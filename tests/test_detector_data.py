@@ -105,3 +105,28 @@ def test_evaluate_renders_writes_the_scores(tmp_path):
     assert 0 <= summary["supports_with_support_unfound"] <= summary["supports_checked"]
     assert summary["supports_right_when_support_found"] >= summary["supports_right"]
     assert "recall by stacking" in result.output
+
+
+def test_your_own_images_keep_the_no_item_output_of_the_base_weights(voc, tmp_path, catalogue):
+    """Weights with the "no item" output (``--no-item``), fine-tuned on a user's boxes (all
+    items), keep it; ``--no-item`` itself trains on renders, not with ``--data``."""
+    import torch
+
+    from lesample.detector.net import load_classifier
+
+    base = load_classifier(None, catalogue.names)
+    last = base.net.head[-1]
+    wider = torch.nn.Linear(last.in_features, last.out_features + 1)
+    with torch.no_grad():
+        wider.weight[:-1], wider.bias[:-1] = last.weight, last.bias
+    base.net.head[-1], base.not_an_item = wider, True
+    base.save(tmp_path / "base.pt")
+    out = tmp_path / "mine.pt"
+    result = invoke("train-detector", "--data", voc, "--base", tmp_path / "base.pt",
+                    "--epochs", 1, "-o", out)
+    assert result.exit_code == 0, result.output
+    tuned = load_classifier(out, catalogue.names)
+    assert tuned.not_an_item and tuned.net.head[-1].out_features == len(catalogue.names) + 1
+    result = invoke("train-detector", "--data", voc, "--no-item", "-o", tmp_path / "x.pt")
+    assert result.exit_code == 2 and "--no-item" in result.output
+    assert not (tmp_path / "x.pt").exists()

@@ -23,6 +23,11 @@ from lesample.cli.common import OUTPUT, SEED, exit_codes
               help="The segmenter also maps each pixel's class, and its regions are cut by "
                    "class: better from RGB alone, slower to train and to run (not the shipped "
                    "weights; docs/perception.md).")
+@click.option("--no-item", "no_item", is_flag=True,
+              help="The classifier also learns \"no item\", from what the trained segmenter "
+                   "finds off the items in the renders, and such finds are not reported: "
+                   "fewer false finds, a few more items missed, about 3 minutes more to train "
+                   "(not the shipped weights; docs/perception.md).")
 @click.option("--data", default=None,
               help="Train the classifier on your labelled images instead: a Pascal VOC folder "
                    "or a COCO JSON file or folder (starting from --base).")
@@ -34,14 +39,14 @@ from lesample.cli.common import OUTPUT, SEED, exit_codes
               help="With --data: weights to start from, whose segmenter is kept (default: "
                    "the shipped ones).")
 def train_detector(seed: int, output: str, scenes: int | None, epochs: int | None,
-                   workers: int, class_maps: bool, data: str | None, class_map: str | None,
-                   camera_file: str | None, base: str | None) -> None:
+                   workers: int, class_maps: bool, no_item: bool, data: str | None,
+                   class_map: str | None, camera_file: str | None, base: str | None) -> None:
     """Train the detector (instance segmenter and classifier) on pybullet renders of random
     grocery clutter, or its classifier on your own labelled images (--data).
 
     With the defaults this reproduces the shipped weights from --seed 0 on a CPU with native
     bfloat16 (about 17 minutes on two cores); on one without, the segmenter trains in float32,
-    slower, and gives other weights (it says so first).
+    slower (23 to 27 minutes), and gives other weights (it says so first).
 
     \b
     Example:  lesample train-detector --seed 0 -o weights.pt
@@ -49,8 +54,9 @@ def train_detector(seed: int, output: str, scenes: int | None, epochs: int | Non
     """
     from dataclasses import replace
 
-    if class_maps and data is not None:
-        raise click.UsageError("--class-maps trains the segmenter, which --data keeps")
+    if (class_maps or no_item) and data is not None:
+        raise click.UsageError("--class-maps and --no-item train the renders' detector, "
+                               "--data only the classifier of --base")
     if data is not None:
         from lesample.detector.datasets import load_data
         from lesample.detector.finetune import finetune
@@ -69,7 +75,7 @@ def train_detector(seed: int, output: str, scenes: int | None, epochs: int | Non
     from lesample.detector.net import load_classifier
     from lesample.detector.train import TrainConfig, precision_note, train
 
-    cfg = TrainConfig(seed=seed, workers=workers, seg_class_maps=class_maps)
+    cfg = TrainConfig(seed=seed, workers=workers, seg_class_maps=class_maps, not_an_item=no_item)
     if scenes is not None:
         cfg = replace(cfg, train_scenes=scenes, val_scenes=max(10, scenes // 10))
     if epochs is not None:

@@ -4,8 +4,9 @@ Each labelled box becomes one crop, cut as the detector will cut it: the instanc
 segmenter finds in the image that best overlaps the box (box IoU >= 0.5) gives the mask;
 failing that, the COCO polygon or the box itself. The size features come from depth as at
 inference (the table plane's contact depth for an image without depth). The classifier starts
-from the base weights (the shipped ones by default), keeps their segmenter, trains on 90 % of
-the images and fits its temperature on the rest.
+from the base weights (the shipped ones by default), keeps their segmenter and their "no
+item" output (which the user's boxes, all items, never ask for), trains on 90 % of the images
+and fits its temperature on the rest.
 """
 
 from __future__ import annotations
@@ -115,4 +116,5 @@ def finetune(base: ImageDetector, items: list[Labelled], seed: int = 0, epochs: 
     meta = {**base.classifier.meta, "finetuned_on": len(items), "finetune_crops": int(len(y)),
             "finetune_epochs": epochs, "finetune_seed": seed,
             "finetune_seconds": round(time.perf_counter() - tick, 1)}
-    return Classifier(net, base.classifier.classes, temperature, meta, base.segmenter)
+    return Classifier(net, base.classifier.classes, temperature, meta, base.segmenter,
+                      not_an_item=base.classifier.not_an_item)

@@ -34,6 +34,10 @@ from lesample.sim import layout
 NAME_SHARE = 0.5  # a found instance takes an item's id when the item covers this share of it
 STACK_SHARE = 0.15  # ... or a stack's top item's, each item of the stack covering this share
 UNRESOLVED = "x"  # the id prefix of a found instance that is no item of the reference
+# a found instance is not reported when the classifier (weights trained with its "no item"
+# output) gives that at least this probability: the robot's arm, a distractor, a patch of
+# the table or the tote (chosen on the validation renders: docs/perception.md)
+NOT_AN_ITEM = 0.5
 
 
 def capture(world: Any, size: tuple[int, int] | None = None) -> Frame:
@@ -76,39 +80,25 @@ class ImageDetector:
 
     def find(self, shot: Capture, use_depth: bool = True,
              resting_on: dict[str, str] | None = None) -> Frame:
-        """The frame of ``shot`` with the instances the segmenter finds, and depth: measured
-        (holes filled from the table plane), or from the table plane alone without depth.
-        ``resting_on`` (a simulated world's supports) names a found stack by its top item."""
-        depth = shot.depth if use_depth else None
-        height = segment.height_map(np.nan_to_num(depth, nan=0.0), shot.K) \
-            if depth is not None else None
-        found = self.segmenter.segment(shot.rgb, height).instances
-        if height is not None:
-            found = segment.split_levels(found, height)
-        found = _drop_small(found)
-        names, found = _names(found, shot.reference, resting_on)
-        if depth is None:
-            depth = contact_depth(found, plane_depth(shot.K, shot.T_world_cam, found.shape))
-        elif not np.all(np.isfinite(depth)):
-            plane = plane_depth(shot.K, shot.T_world_cam, found.shape)
-            depth = np.where(np.isfinite(depth), depth, plane).astype(np.float32)
-        return Frame(shot.rgb, depth, found, names, shot.K, shot.T_world_cam,
-                     measured=shot.depth is not None and use_depth)
+        """The frame of ``shot`` with the instances the segmenter finds (``find_instances``)."""
+        return find_instances(self.segmenter, shot, use_depth, resting_on)
 
     def detect_frame(self, frame: Frame, box_slots: int) -> list[Detection]:
-        """One Detection per visible instance of ``frame``."""
+        """One Detection per visible instance of ``frame`` that the classifier takes for an
+        item (``NOT_AN_ITEM``)."""
         cuts = crops(frame)
         if not cuts:
             return []
-        probs = self.classifier.probabilities(np.stack([c.patch for c in cuts]),
-                                              np.stack([c.features for c in cuts]))
+        probs, none = self.classifier.scores(np.stack([c.patch for c in cuts]),
+                                             np.stack([c.features for c in cuts]))
+        kept = [(c, row) for c, row, p in zip(cuts, probs, none) if p < NOT_AN_ITEM]
         index = {name: k for k, name in enumerate(frame.names, 1)}
-        seen = [geometry.seen(frame, index[c.name]) for c in cuts]
+        seen = [geometry.seen(frame, index[c.name]) for c, _ in kept]
         where = geometry.supports(seen, box_slots) if frame.measured else \
             geometry.image_supports(frame, seen, box_slots)
         return [Detection(s.name, tuple(float(v) for v in row), *where[s.name],
                           tuple(round(v, 4) for v in s.center))
-                for s, row in zip(seen, probs)]
+                for s, (_, row) in zip(seen, kept)]
 
 
 class MaskedImageDetector(ImageDetector):
@@ -119,6 +109,28 @@ class MaskedImageDetector(ImageDetector):
 
     def detect(self, world: Any) -> list[Detection]:
         return self.detect_frame(capture(world), world.scene().box_slots)
+
+
+def find_instances(segmenter: segment.Segmenter, shot: Capture, use_depth: bool = True,
+                   resting_on: dict[str, str] | None = None) -> Frame:
+    """The frame of ``shot`` with the instances ``segmenter`` finds, and depth: measured
+    (holes filled from the table plane), or from the table plane alone without depth.
+    ``resting_on`` (a simulated world's supports) names a found stack by its top item."""
+    depth = shot.depth if use_depth else None
+    height = segment.height_map(np.nan_to_num(depth, nan=0.0), shot.K) \
+        if depth is not None else None
+    found = segmenter.segment(shot.rgb, height).instances
+    if height is not None:
+        found = segment.split_levels(found, height)
+    found = _drop_small(found)
+    names, found = _names(found, shot.reference, resting_on)
+    if depth is None:
+        depth = contact_depth(found, plane_depth(shot.K, shot.T_world_cam, found.shape))
+    elif not np.all(np.isfinite(depth)):
+        plane = plane_depth(shot.K, shot.T_world_cam, found.shape)
+        depth = np.where(np.isfinite(depth), depth, plane).astype(np.float32)
+    return Frame(shot.rgb, depth, found, names, shot.K, shot.T_world_cam,
+                 measured=shot.depth is not None and use_depth)
 
 
 def _drop_small(found: np.ndarray) -> np.ndarray:

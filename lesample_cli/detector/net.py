@@ -1,6 +1,8 @@
 """The classifier: a small CNN over a 4-channel crop (RGB and the instance mask) joined with
-three metric size features, giving logits over the catalogue's classes; a temperature fitted
-on held-out renders turns them into calibrated confidences.
+three metric size features, giving logits over the catalogue's classes and, in weights
+trained since 2026-12-18, one more: "no item" (the background class of a detector such as
+Faster R-CNN), for what the segmenter finds that is none of the groceries. A temperature
+fitted on held-out renders turns them into calibrated confidences.
 
 The weights file (``torch.save`` of a plain dict, read with ``weights_only=True``) holds the
 state dict, the class names it was trained on, the crop size, the temperature and how it was
@@ -57,26 +59,37 @@ class Classifier:
 
     def __init__(self, net: CropNet, classes: tuple[str, ...], temperature: float = 1.0,
                  meta: dict[str, Any] | None = None, segmenter: Any = None,
-                 digest: str | None = None):
+                 digest: str | None = None, not_an_item: bool = False):
         self.net, self.classes, self.temperature = net.eval(), classes, temperature
+        self.not_an_item = not_an_item  # the net's last output is "no item"
         self.meta = meta or {}
         self.segmenter = segmenter  # the instance segmenter trained with it (segment.Segmenter)
         self.digest = digest  # of the weights file it was read from (``weights_digest``)
 
     @torch.no_grad()
-    def probabilities(self, patches: np.ndarray, features: np.ndarray) -> np.ndarray:
-        """Confidence vectors of a batch of crops. A scene's few crops run fastest on one
-        thread (no hand-over between threads); a large batch uses the process's threads."""
+    def scores(self, patches: np.ndarray, features: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Confidence vectors over the classes of a batch of crops, given that each is an
+        item, and each crop's probability of being no item at all (zeros for weights without
+        that output). A scene's few crops run fastest on one thread (no hand-over between
+        threads); a large batch uses the process's threads."""
         if len(patches) == 0:
-            return np.zeros((0, len(self.classes)))
+            return np.zeros((0, len(self.classes))), np.zeros(0)
         threads = torch.get_num_threads()
         if len(patches) <= SMALL_BATCH:
             torch.set_num_threads(1)
         try:
-            logits = self.net(*to_tensors(patches, features))
+            logits = self.net(*to_tensors(patches, features)).double() / self.temperature
         finally:
             torch.set_num_threads(threads)
-        return torch.softmax(logits.double() / self.temperature, dim=1).numpy()
+        n = len(self.classes)
+        items = torch.softmax(logits[:, :n], dim=1).numpy()  # = the full softmax renormalised
+        if not self.not_an_item:
+            return items, np.zeros(len(items))
+        return items, torch.softmax(logits, dim=1)[:, n].numpy()
+
+    def probabilities(self, patches: np.ndarray, features: np.ndarray) -> np.ndarray:
+        """``scores``' confidence vectors."""
+        return self.scores(patches, features)[0]
 
     def save_checked(self, path: str | Path) -> None:
         """``save`` through lesample's one writer: atomic, a FileError naming the file."""
@@ -92,16 +105,19 @@ class Classifier:
         """To a path or a binary file object."""
         data = {"format": FORMAT, "version": VERSION, "classes": list(self.classes),
                 "crop": CROP, "temperature": float(self.temperature),
-                "state_dict": self.net.state_dict(), "meta": self.meta}
+                "not_an_item": self.not_an_item, "state_dict": self.net.state_dict(),
+                "meta": self.meta}
         if self.segmenter is not None:
-            from lesample.detector.segment import INPUT
-
-            data["segmenter"] = {"state_dict": self.segmenter.net.state_dict(),
-                                 "width": self.segmenter.net.width, "input": INPUT,
-                                 "outputs": self.segmenter.net.outputs,
-                                 "scale": self.segmenter.net.scale,
-                                 "inputs": self.segmenter.net.inputs}
+            data["segmenter"] = segmenter_record(self.segmenter.net)
         torch.save(data, path if hasattr(path, "write") else str(path))
+
+
+def segmenter_record(net) -> dict:
+    """A SegNet as the weights file holds it (``_segmenter`` reads it back)."""
+    from lesample.detector.segment import INPUT
+
+    return {"state_dict": net.state_dict(), "width": net.width, "input": INPUT,
+            "outputs": net.outputs, "scale": net.scale, "inputs": net.inputs}
 
 
 def weights_digest(path: str | Path | None = None) -> str:
@@ -138,7 +154,8 @@ def load_classifier(path: str | Path | None = None,
                           f"{list(classes)}", source=source)
     if data.get("crop") != CROP:
         raise FormatError(f"weights are for {data.get('crop')}-pixel crops, not {CROP}", source=source)
-    net = CropNet(len(names))
+    not_an_item = bool(data.get("not_an_item", False))
+    net = CropNet(len(names) + not_an_item)
     try:
         net.load_state_dict(data["state_dict"])
     except (RuntimeError, KeyError, TypeError) as err:
@@ -146,10 +163,11 @@ def load_classifier(path: str | Path | None = None,
         raise FormatError(f"weights do not fit the network: {first}", source=source) from None
     meta = dict(data.get("meta") or {})
     return Classifier(net, names, float(data.get("temperature", 1.0)), meta,
-                      _segmenter(data.get("segmenter"), source, meta), _digest(raw))
+                      segmenter_from_record(data.get("segmenter"), source, meta), _digest(raw),
+                      not_an_item)
 
 
-def _segmenter(data: Any, source: str, meta: dict):
+def segmenter_from_record(data: Any, source: str, meta: dict):
     """The segmenter stored beside the classifier (``meta``: how the weights were trained),
     or None (weights of an older version)."""
     from lesample.detector.segment import INPUT, SegNet, Segmenter

@@ -5,6 +5,14 @@ its own seed, so the result does not depend on the number of workers); training 
 fixed number of torch threads with deterministic algorithms, so a seed gives the same weights.
 Confidences are calibrated by one temperature fitted on the validation renders (Guo et al.,
 2017, "On calibration of modern neural networks").
+
+With ``not_an_item`` (``train-detector --no-item``) the classifier learns one more class than
+the catalogue's, "no item": once the segmenter is trained, it looks at every training and
+validation render (with depth and without, as
+the detector will) and each instance it finds there whose pixels lie mostly on none of the
+items (the robot's arm, a distractor, a patch of the table or the tote) becomes a crop of
+that class: the hard negatives of a detector's background class, mined from its own
+mistakes.
 """
 
 from __future__ import annotations
@@ -21,11 +29,15 @@ from torch import nn
 from lesample.core.catalogue import default_catalogue
 from lesample.detector import data, scenes, segment
 from lesample.detector.crops import crops
-from lesample.detector.net import Classifier, CropNet, to_tensors
+from lesample.detector.inputs import Capture
+from lesample.detector.model import find_instances
+from lesample.detector.net import (Classifier, CropNet, segmenter_from_record,
+                                   segmenter_record, to_tensors)
 from lesample.detector.train_seg import train_segmenter
 
 CHUNK = 100  # scenes per rendering job
 THREADS = 1  # a second thread mostly waits for a core on a shared machine
+NO_ITEM_SHARE = 0.5  # a found instance is no item when more of its pixels are on none
 
 
 @dataclass(frozen=True)
@@ -47,6 +59,10 @@ class TrainConfig:
     # the segmenter also maps each pixel's class (``train-detector --class-maps``; off in the
     # shipped weights: it trains in about 24 minutes here against the 20 of the target)
     seg_class_maps: bool = False
+    # the classifier's "no item" class, from what the trained segmenter finds in the
+    # training and validation renders that is no item (``mine_no_items``; ``train-detector
+    # --no-item``, off in the shipped weights: docs/perception.md, "No item")
+    not_an_item: bool = False
 
 
 def precision_note(shipped: dict, native: bool | None = None) -> str | None:
@@ -58,7 +74,7 @@ def precision_note(shipped: dict, native: bool | None = None) -> str | None:
     there = segment.trained_precision(shipped)
     if here == there:
         return None
-    slower = "" if native else ", slower (the defaults: about 23 minutes on 2 cores, not 17)"
+    slower = "" if native else ", slower (the defaults: 23 to 27 minutes on 2 cores, not 17)"
     return (f"this CPU trains the segmenter in {here}{slower}; the shipped weights were "
             f"trained in {there}, so the same seed gives other weights, as good on held-out "
             "renders (docs/perception.md, Training)")
@@ -99,10 +115,54 @@ def render(split: str, n_scenes: int, seed: int, workers: int, seg_scenes: int =
             parts = pool.map(_render_chunk, jobs)
     else:
         parts = [_render_chunk(j) for j in jobs]
-    crops_set = data.Dataset(*(np.concatenate([getattr(p, f) for p, _ in parts])
-                               for f in ("patches", "features", "labels", "pixels")))
+    crops_set = _joined([p for p, _ in parts])
     segs = [s for _, s in parts if s is not None]
     return crops_set, (scenes.SegSet.concat(segs) if segs else None)
+
+
+def _mine_chunk(job: tuple) -> data.Dataset:
+    """``no_item_crops`` of scenes ``start .. start + count - 1`` of ``split``, by the
+    segmenter ``record`` (as a weights file holds it)."""
+    split, start, count, seed, record, meta, label = job
+    torch.set_num_threads(1)  # one look runs on one thread, as the detector's do
+    segmenter = segmenter_from_record(record, "the segmenter being trained", meta)
+    segmenter.mirror = False  # one pass a look, not two: only its false finds are wanted
+    return _dataset([c for scene in scenes.scenes(split, count, seed, start)
+                     for c in no_item_crops(segmenter, scene, label)])
+
+
+def no_item_crops(segmenter, scene: scenes.Rendered, label: int) -> list[tuple]:
+    """The crops, labelled ``label``, of the instances ``segmenter`` finds in ``scene``, with
+    depth and without, that lie mostly (``NO_ITEM_SHARE``) on none of the scene's items."""
+    f = scene.frame
+    shot = Capture(f.rgb, f.depth, f.K, f.T_world_cam, scene.box_slots)
+    cut = []
+    for use_depth in (True, False):
+        found = find_instances(segmenter, shot, use_depth)
+        for c in crops(found):
+            mine = found.instances == found.names.index(c.name) + 1
+            if np.mean(f.instances[mine] == 0) > NO_ITEM_SHARE:
+                cut.append((c.patch, c.features, label, c.pixels))
+    return cut
+
+
+def mine_no_items(split: str, n_scenes: int, seed: int, workers: int, segmenter,
+                  label: int) -> data.Dataset:
+    """The "no item" crops of ``n_scenes`` renders of ``split`` (``_mine_chunk``)."""
+    record = segmenter_record(segmenter.net)
+    jobs = [(split, s, min(CHUNK, n_scenes - s), seed, record, segmenter.meta, label)
+            for s in range(0, n_scenes, CHUNK)]
+    if workers > 1:
+        with multiprocessing.get_context("spawn").Pool(workers) as pool:
+            parts = pool.map(_mine_chunk, jobs)
+    else:
+        parts = [_mine_chunk(j) for j in jobs]
+    return _joined(parts)
+
+
+def _joined(parts: list[data.Dataset]) -> data.Dataset:
+    return data.Dataset(*(np.concatenate([getattr(p, f) for p in parts])
+                          for f in ("patches", "features", "labels", "pixels")))
 
 
 def augment(x: torch.Tensor, f: torch.Tensor, gen: torch.Generator):
@@ -164,10 +224,22 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> Classifier:
         f"{len(seg_set.height)} segmenter scenes, in {time.perf_counter() - tick:.0f} s")
     segmenter = train_segmenter(seg_set, cfg, log, len(classes) if cfg.seg_class_maps else 0)
     del seg_set
+    no_item = {}
+    if cfg.not_an_item:
+        mined = time.perf_counter()
+        label = len(classes)
+        found = [mine_no_items(split, n, cfg.seed, cfg.workers, segmenter, label)
+                 for split, n in (("train", cfg.train_scenes), ("val", cfg.val_scenes))]
+        train_set, val_set = _joined([train_set, found[0]]), _joined([val_set, found[1]])
+        no_item = {"no_item_crops": int(len(found[0].labels)),
+                   "no_item_val_crops": int(len(found[1].labels)),
+                   "no_item_seconds": round(time.perf_counter() - mined, 1)}
+        log(f"found {len(found[0].labels)} instances of no item in the training renders and "
+            f"{len(found[1].labels)} in the validation ones, in {no_item['no_item_seconds']:.0f} s")
     x, f = to_tensors(train_set.patches, train_set.features)
     y = torch.from_numpy(train_set.labels)
     torch.manual_seed(cfg.seed)  # the classifier's first weights, whatever the segmenter drew
-    net = CropNet(len(classes))
+    net = CropNet(len(classes) + cfg.not_an_item)
     opt = torch.optim.AdamW(net.parameters(), lr=cfg.lr, weight_decay=1e-4)
     steps = cfg.epochs * -(-len(y) // cfg.batch)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, cfg.lr, total_steps=max(steps, 1))
@@ -180,10 +252,16 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> Classifier:
         logits = net(*to_tensors(val_set.patches, val_set.features))
     labels = torch.from_numpy(val_set.labels)
     temperature = fit_temperature(logits, labels)
-    accuracy = float((logits.argmax(1) == labels).float().mean())
-    log(f"validation accuracy {accuracy:.4f}, temperature {temperature:.3f}")
+    items = labels < len(classes)
+    accuracy = float((logits[items].argmax(1) == labels[items]).float().mean())
+    if cfg.not_an_item:
+        rejected = (logits[~items].argmax(1) == len(classes)).float().mean() if (~items).any() \
+            else torch.tensor(float("nan"))
+        no_item["no_item_val_rejected"] = round(float(rejected), 4)
+    log(f"validation accuracy {accuracy:.4f}, temperature {temperature:.3f}"
+        + (f", no item rejected {no_item['no_item_val_rejected']:.4f}" if cfg.not_an_item else ""))
     meta = {"seed": cfg.seed, "train_scenes": cfg.train_scenes, "val_scenes": cfg.val_scenes,
             "epochs": cfg.epochs, "train_crops": int(len(y)), "val_accuracy": round(accuracy, 4),
             "train_seconds": round(time.perf_counter() - tick, 1), "torch": str(torch.__version__),
-            **segmenter.meta}
-    return Classifier(net, classes, temperature, meta, segmenter)
+            **segmenter.meta, **no_item}
+    return Classifier(net, classes, temperature, meta, segmenter, not_an_item=cfg.not_an_item)
