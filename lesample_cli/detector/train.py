@@ -110,11 +110,7 @@ def render(split: str, n_scenes: int, seed: int, workers: int, seg_scenes: int =
     jobs = [(split, s, min(CHUNK, n_scenes - s), seed, max(0, min(CHUNK, seg_scenes - s)),
              seg_scale)
             for s in range(0, n_scenes, CHUNK)]
-    if workers > 1:
-        with multiprocessing.get_context("spawn").Pool(workers) as pool:
-            parts = pool.map(_render_chunk, jobs)
-    else:
-        parts = [_render_chunk(j) for j in jobs]
+    parts = _chunked(_render_chunk, jobs, workers)
     crops_set = _joined([p for p, _ in parts])
     segs = [s for _, s in parts if s is not None]
     return crops_set, (scenes.SegSet.concat(segs) if segs else None)
@@ -152,12 +148,15 @@ def mine_no_items(split: str, n_scenes: int, seed: int, workers: int, segmenter,
     record = segmenter_record(segmenter.net)
     jobs = [(split, s, min(CHUNK, n_scenes - s), seed, record, segmenter.meta, label)
             for s in range(0, n_scenes, CHUNK)]
-    if workers > 1:
-        with multiprocessing.get_context("spawn").Pool(workers) as pool:
-            parts = pool.map(_mine_chunk, jobs)
-    else:
-        parts = [_mine_chunk(j) for j in jobs]
-    return _joined(parts)
+    return _joined(_chunked(_mine_chunk, jobs, workers))
+
+
+def _chunked(job: Callable, jobs: list[tuple], workers: int) -> list:
+    """``job`` of each of ``jobs``, in order, by ``workers`` processes (one: in this one)."""
+    if workers <= 1:
+        return [job(j) for j in jobs]
+    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+        return pool.map(job, jobs)
 
 
 def _joined(parts: list[data.Dataset]) -> data.Dataset:
