@@ -46,7 +46,7 @@ def train_detector(seed: int, output: str, scenes: int | None, epochs: int | Non
 
     With the defaults this reproduces the shipped weights from --seed 0 on a CPU with native
     bfloat16 (about 17 minutes on two cores); on one without, the segmenter trains in float32,
-    slower (22 to 27 minutes), and gives other weights (it says so first).
+    slower (19 to 27 minutes), and gives other weights (it says so first).
 
     \b
     Example:  lesample train-detector --seed 0 -o weights.pt

@@ -74,7 +74,7 @@ def precision_note(shipped: dict, native: bool | None = None) -> str | None:
     there = segment.trained_precision(shipped)
     if here == there:
         return None
-    slower = "" if native else ", slower (the defaults: 22 to 27 minutes on 2 cores, not 17)"
+    slower = "" if native else ", slower (the defaults: 19 to 27 minutes on 2 cores, not 17)"
     return (f"this CPU trains the segmenter in {here}{slower}; the shipped weights were "
             f"trained in {there}, so the same seed gives other weights: as good on held-out "
             "renders, but check them in the loop (bench/detector_scenes.py, physical Table I) "
