@@ -113,7 +113,7 @@ class Classifier:
 
 
 def segmenter_record(net) -> dict:
-    """A SegNet as the weights file holds it (``_segmenter`` reads it back)."""
+    """A SegNet as the weights file holds it (``segmenter_from_record`` reads it back)."""
     from lesample.detector.segment import INPUT
 
     return {"state_dict": net.state_dict(), "width": net.width, "input": INPUT,

@@ -161,6 +161,7 @@ def _chunked(job: Callable, jobs: list[tuple], workers: int) -> list:
 
 
 def _joined(parts: list[data.Dataset]) -> data.Dataset:
+    """One crop set of ``parts``, in order."""
     return data.Dataset(*(np.concatenate([getattr(p, f) for p in parts])
                           for f in ("patches", "features", "labels", "pixels")))
 
