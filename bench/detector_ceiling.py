@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 # (output scale, fewest output pixels of a core, votes joined within this many output pixels
-# or None): the shipped decoding (segment.DECODING at segment.SCALE_OUT) first, then votes
+# or None): the shipped decoding (segment.DECODING at segnet.SCALE_OUT) first, then votes
 # within 4 (the perfect votes' own best); the 1/4 decoding shipped until 2026-12-15 and its
 # perfect votes' best (2); then cores alone: the same 160 image pixels of core at every
 # scale, and a smaller core; and votes at full resolution
@@ -65,7 +65,7 @@ def main() -> None:
     parser.add_argument("-o", "--output", default=None, help="results JSON file")
     args = parser.parse_args()
 
-    from lesample.detector import segment
+    from lesample.detector import segment, segnet
     from lesample.fileio import check_output, write_text
 
     if args.output:
@@ -75,8 +75,8 @@ def main() -> None:
     from lesample.detector.metrics import Tally, mask_iou, match
     from lesample.detector.scenes import scenes
 
-    rule = segment.DECODING[segment.SCALE_OUT]
-    shipped = (segment.SCALE_OUT, rule.min_core, rule.join)
+    rule = segment.DECODING[segnet.SCALE_OUT]
+    shipped = (segnet.SCALE_OUT, rule.min_core, rule.join)
 
     tallies = {c: Tally(("item",)) for c in CONFIGS}
     tick = time.perf_counter()

@@ -333,12 +333,12 @@ def test_every_slot_of_the_nine_slot_tote_is_in_the_box():
 # --- the segmenter's pieces, on synthetic maps ----------------------------------------------
 
 def test_core_targets_split_touching_instances():
-    from lesample.detector import segment
+    from lesample.detector import segment, segnet
 
     truth = np.zeros((64, 96), np.int32)
     truth[16:48, 8:48], truth[16:48, 48:88] = 1, 2  # two boxes side by side, touching
     obj, core = segment.targets(truth)
-    k = segment.SCALE_OUT
+    k = segnet.SCALE_OUT
     assert obj.shape == (64 // k, 96 // k) and core.max() == pytest.approx(1.0)
     assert core[:, 44 // k:52 // k].max() < segment.CORE  # the seam between them is no core
     found = segment.instances_from_maps(obj, core, truth.shape, truth > 0)
@@ -371,12 +371,12 @@ def test_an_item_seen_in_two_pieces_decodes_to_two_instances_by_its_cores_alone(
 
 
 def test_the_pieces_of_an_item_vote_for_one_centre_and_are_joined():
-    from lesample.detector import segment
+    from lesample.detector import segment, segnet
 
     truth = _box_behind_a_can()
     obj, core = segment.targets(truth)
     votes = segment.centre_offsets(truth)
-    k = segment.SCALE_OUT
+    k = segnet.SCALE_OUT
     rows, cols = np.mgrid[:obj.shape[0], :obj.shape[1]]
     box = truth[k // 2::k, k // 2::k] == 1
     centre = np.array([rows[box].mean(), cols[box].mean()])
@@ -405,12 +405,12 @@ def test_a_box_centred_on_a_larger_one_is_not_joined_to_it_by_their_common_centr
 def _strip_under_a_box(sure: float):
     """Maps of a box (class 0) with a strip of another item (class 1) showing under it, the
     core map running over the strip as a network's does: one core for both."""
-    from lesample.detector import segment
+    from lesample.detector import segnet
 
     truth = np.zeros((64, 96), np.int32)
     truth[8:44, 16:80] = 1  # the box on top
     truth[44:52, 16:80] = 2  # the lower item's strip, 8 pixels high
-    k = segment.SCALE_OUT
+    k = segnet.SCALE_OUT
     obj = (truth[k // 2::k, k // 2::k] > 0).astype(np.float32)
     core = np.zeros_like(obj)
     core[12 // k:48 // k, 24 // k:72 // k] = 0.9  # the box's core, over the strip's top
@@ -446,12 +446,12 @@ def test_class_maps_unsure_of_the_strip_leave_it_with_the_box():
 def test_votes_join_the_pieces_of_one_class_and_not_of_two():
     """A can in front of a box: the box's two pieces vote for one centre and are joined;
     pieces of two items of unlike classes voting for one place are not."""
-    from lesample.detector import segment
+    from lesample.detector import segment, segnet
 
     truth = _box_behind_a_can()
     obj, core = segment.targets(truth)
     votes = segment.centre_offsets(truth)
-    k = segment.SCALE_OUT
+    k = segnet.SCALE_OUT
     lab = truth[k // 2::k, k // 2::k]
     classes = np.zeros((8,) + obj.shape, np.float32)
     classes[2][lab == 1], classes[5][lab == 2] = 1.0, 1.0  # box class 2, can class 5
@@ -473,7 +473,7 @@ def test_segmenter_batches_keep_crops_and_targets_aligned(k):
     both output scales."""
     from types import SimpleNamespace
 
-    from lesample.detector import segment, train_seg
+    from lesample.detector import segment, segnet, train_seg
     from lesample.detector.scenes import SegSet
 
     n, h, w = 3, 64, 96
@@ -502,25 +502,25 @@ def test_segmenter_batches_keep_crops_and_targets_aligned(k):
             at = (cols + y[j, 3] * segment.vote_norm(k))[on]
             assert torch.allclose(at, at[0].expand_as(at))
     # full resolution in, 1/k out
-    assert segment.SegNet(8, scale=k)(x[:2]).shape == (2, 4, out, out)
+    assert segnet.SegNet(8, scale=k)(x[:2]).shape == (2, 4, out, out)
 
 
 def test_the_height_steps_mark_an_occluding_edge_not_a_steep_face():
     """A jump of 2 cm between two neighbours marks both; a face rising 1.5 cm a pixel,
     steadily, marks nothing (only a jump twice the rise beside it is a step); a batch of
     channels gives each its own steps."""
-    from lesample.detector import segment
+    from lesample.detector import heights, segnet
 
     flat = np.zeros((6, 8), np.float32)
     jump = flat.copy()
     jump[3:] = 0.2  # decimetres: 2 cm higher from row 3 down
-    steps = segment.height_steps(jump)
+    steps = heights.height_steps(jump)
     assert steps[2:4].all() and steps[:2].sum() == 0 and steps[4:].sum() == 0
     ramp = np.tile(0.15 * np.arange(8, dtype=np.float32), (6, 1))  # 1.5 cm a column
-    assert segment.height_steps(ramp).sum() == 0
-    both = segment.height_steps(np.stack([jump, ramp, flat]))
+    assert heights.height_steps(ramp).sum() == 0
+    both = heights.height_steps(np.stack([jump, ramp, flat]))
     assert np.array_equal(both[0], steps) and both[1:].sum() == 0
-    without = segment.net_input(np.zeros((16, 16, 3), np.uint8), np.full((16, 16), 0.02), 5)
+    without = segnet.net_input(np.zeros((16, 16, 3), np.uint8), np.full((16, 16), 0.02), 5)
     assert without.shape == (5, 16, 16)  # the input of the networks trained before the steps
 
 
@@ -528,7 +528,7 @@ def test_steps_found_once_per_scene_are_each_crops_own():
     """Training finds a scene's steps once; each crop's, cut from them and found again along
     the crop's border, are bit for bit what ``height_steps`` finds in the crop itself, cut
     mirrored too."""
-    from lesample.detector import segment, train_seg
+    from lesample.detector import heights, train_seg
 
     rng = np.random.default_rng(0)
     height = np.zeros((96, 128), np.float32)
@@ -537,48 +537,48 @@ def test_steps_found_once_per_scene_are_each_crops_own():
         height[y:y + rng.integers(6, 30), x:x + rng.integers(6, 30)] += rng.uniform(0.1, 1.5)
     height[10:40, 60:90] += np.linspace(0, 1.2, 30)[None, :]
     height = (height + rng.normal(0, 0.01, height.shape)).astype(np.float16)
-    across, down = segment.steps_by_axis(height)
+    across, down = heights.steps_by_axis(height)
     packed = (across > 0).astype(np.uint8) | ((down > 0).astype(np.uint8) << 1)
     assert across.any() and down.any()
     corners = [(0, 0), (96 - 48, 128 - 48), (0, 128 - 48), (96 - 48, 0)]
     corners += [(int(rng.integers(0, 49)), int(rng.integers(0, 81))) for _ in range(40)]
     crops = np.stack([height[y:y + 48, x:x + 48] for y, x in corners]).astype(np.float32)
     cut = np.stack([packed[y:y + 48, x:x + 48] for y, x in corners])
-    assert np.array_equal(train_seg.crops_steps(cut, crops), segment.height_steps(crops))
+    assert np.array_equal(train_seg.crops_steps(cut, crops), heights.height_steps(crops))
     mirrored = crops[:, :, ::-1]  # as a mirrored crop is cut
     assert np.array_equal(train_seg.crops_steps(cut[:, :, ::-1], mirrored),
-                          segment.height_steps(np.ascontiguousarray(mirrored)))
+                          heights.height_steps(np.ascontiguousarray(mirrored)))
 
 
 def test_the_segmenter_folds_the_image_inside_its_first_convolution():
     """The first layer, a 6 x 6 stride-4 convolution of rearranged weights, is the 3 x 3
     stride-2 convolution over the image folded 2 x 2 into channels."""
-    from lesample.detector import segment
+    from lesample.detector import segnet
 
     torch.manual_seed(0)
-    conv = segment.FoldedConv(5, 8)
+    conv = segnet.FoldedConv(5, 8)
     x = torch.randn(2, 5, 32, 48)
-    plain = torch.nn.functional.conv2d(segment.fold(x), conv.weight, stride=2, padding=1)
+    plain = torch.nn.functional.conv2d(segnet.fold(x), conv.weight, stride=2, padding=1)
     assert torch.allclose(conv(x), plain, atol=1e-5)
 
 
 def test_the_inference_form_of_the_segmenter_computes_the_same_maps():
     """Batch norms folded into the convolutions: the same function as the trained network,
     in float32."""
-    from lesample.detector import segment
+    from lesample.detector import segnet
 
     torch.manual_seed(0)
-    net = segment.SegNet(8)
+    net = segnet.SegNet(8)
     net.train()
     with torch.no_grad():  # running statistics other than the initial ones
         for _ in range(3):
-            net(torch.randn(2, segment.IN_CHANNELS, 64, 96) * 2 + 0.5)
+            net(torch.randn(2, segnet.IN_CHANNELS, 64, 96) * 2 + 0.5)
     net.eval()
-    x = torch.randn(2, segment.IN_CHANNELS, 64, 96)
-    fast = segment.for_inference(net)
+    x = torch.randn(2, segnet.IN_CHANNELS, 64, 96)
+    fast = segnet.for_inference(net)
     with torch.no_grad():
         slow, quick = net(x), fast(x)
-    k = segment.SCALE_OUT
+    k = segnet.SCALE_OUT
     assert quick.shape == slow.shape == (2, 4, 64 // k, 96 // k)
     assert torch.allclose(quick, slow, atol=1e-4)
     assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in fast.modules())
@@ -591,25 +591,25 @@ def test_the_segmenter_runs_in_the_precision_it_was_trained_in(monkeypatch, nati
                                                                 runs_bf16):
     """bfloat16 only on a CPU that has it and for weights trained in it (weights that do not
     say were: all before 2026-12-18); the shipped float32 weights run in float32 anywhere."""
-    from lesample.detector import segment
+    from lesample.detector import segment, segnet
 
     monkeypatch.setattr(segment, "native_bf16", lambda: native)
     meta = {} if trained is None else {"seg_precision": trained}
-    assert segment.Segmenter(segment.SegNet(8), meta).bf16 is runs_bf16
-    assert segment.Segmenter(segment.SegNet(8), meta, bf16=not runs_bf16).bf16 is not runs_bf16
+    assert segment.Segmenter(segnet.SegNet(8), meta).bf16 is runs_bf16
+    assert segment.Segmenter(segnet.SegNet(8), meta, bf16=not runs_bf16).bf16 is not runs_bf16
 
 
 def test_the_mirrored_look_turns_its_votes_back_and_older_weights_decode_without_votes():
     """The mirror's votes point the other way, so the averaged votes of a mirror-symmetric
     network's input are those of one pass; weights without vote channels (before
     2026-12-15) still load and segment, by their cores alone."""
-    from lesample.detector import segment
+    from lesample.detector import segment, segnet
     from lesample.detector.net import segmenter_from_record
 
     rgb = np.random.default_rng(0).integers(0, 255, (64, 96, 3), dtype=np.uint8)
     rgb = np.concatenate([rgb, rgb[:, ::-1]], axis=1)  # symmetric left to right
     torch.manual_seed(0)
-    net = segment.SegNet(8)
+    net = segnet.SegNet(8)
     single = segment.Segmenter(net, mirror=False, bf16=False).maps(rgb, None)
     mirrored = segment.Segmenter(net, mirror=True, bf16=False).maps(rgb, None)
     # on a symmetric image the mirrored pass sees the same image: the average is one pass,
@@ -618,9 +618,9 @@ def test_the_mirrored_look_turns_its_votes_back_and_older_weights_decode_without
     assert np.allclose(mirrored.votes[1], (single.votes[1] - flipped) / 2, atol=1e-5)
     assert np.allclose(mirrored.votes[0], (single.votes[0] + single.votes[0][:, ::-1]) / 2, atol=1e-5)
 
-    old = segment.SegNet(8, outputs=2, scale=4, inputs=5)  # as trained before 2026-12-15
+    old = segnet.SegNet(8, outputs=2, scale=4, inputs=5)  # as trained before 2026-12-15
     loaded = segmenter_from_record({"state_dict": old.state_dict(), "width": 8,
-                                    "input": segment.INPUT},
+                                    "input": segnet.INPUT},
                                    "old.pt", {})
     maps = loaded.maps(rgb, None)
     assert maps.votes is None and maps.core.shape == (64 // 4, 192 // 4)
@@ -656,7 +656,7 @@ def test_recall_is_reported_apart_for_the_lower_items_of_stacks():
 
 
 def test_the_table_plane_is_fitted_from_depth_alone():
-    from lesample.detector import segment
+    from lesample.detector import heights
 
     client = p.connect(p.DIRECT)
     try:
@@ -664,7 +664,7 @@ def test_the_table_plane_is_fitted_from_depth_alone():
         frame = camera.render(client, {}, camera.head_camera())
     finally:
         p.disconnect(client)
-    height = segment.height_map(frame.depth, frame.K)
+    height = heights.height_map(frame.depth, frame.K)
     table = camera.world_points(frame, np.ones(frame.depth.shape, bool))[:, 2].reshape(
         frame.depth.shape)
     on_table = np.abs(table - layout.TABLE_TOP_Z) < 0.002

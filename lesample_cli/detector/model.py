@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from lesample.core.catalogue import Catalogue, default_catalogue
-from lesample.detector import camera, geometry, segment
+from lesample.detector import camera, geometry, heights, segment
 from lesample.detector.camera import Frame
 from lesample.detector.crops import crops, min_pixels
 from lesample.detector.inputs import Capture
@@ -117,11 +117,11 @@ def find_instances(segmenter: segment.Segmenter, shot: Capture, use_depth: bool 
     (holes filled from the table plane), or from the table plane alone without depth.
     ``resting_on`` (a simulated world's supports) names a found stack by its top item."""
     depth = shot.depth if use_depth else None
-    height = segment.height_map(np.nan_to_num(depth, nan=0.0), shot.K) \
+    height = heights.height_map(np.nan_to_num(depth, nan=0.0), shot.K) \
         if depth is not None else None
     found = segmenter.segment(shot.rgb, height).instances
     if height is not None:
-        found = segment.split_levels(found, height)
+        found = heights.split_levels(found, height)
     found = _drop_small(found)
     names, found = _names(found, shot.reference, resting_on)
     if depth is None:

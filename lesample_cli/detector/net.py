@@ -114,7 +114,7 @@ class Classifier:
 
 def segmenter_record(net) -> dict:
     """A SegNet as the weights file holds it (``segmenter_from_record`` reads it back)."""
-    from lesample.detector.segment import INPUT
+    from lesample.detector.segnet import INPUT
 
     return {"state_dict": net.state_dict(), "width": net.width, "input": INPUT,
             "outputs": net.outputs, "scale": net.scale, "inputs": net.inputs}
@@ -170,7 +170,8 @@ def load_classifier(path: str | Path | None = None,
 def segmenter_from_record(data: Any, source: str, meta: dict):
     """The segmenter stored beside the classifier (``meta``: how the weights were trained),
     or None (weights of an older version)."""
-    from lesample.detector.segment import INPUT, SegNet, Segmenter
+    from lesample.detector.segment import Segmenter
+    from lesample.detector.segnet import INPUT, SegNet
 
     if data is None:
         return None

@@ -10,7 +10,7 @@ from typing import Callable, Iterator
 
 import numpy as np
 
-from lesample.detector import camera, segment
+from lesample.detector import camera, heights, segment, segnet
 from lesample.detector.camera import Frame
 from lesample.detector.data import ITEMS, ClutterStage, jittered_camera, random_light, scene_seed
 
@@ -60,7 +60,7 @@ class SegSet:
     target: np.ndarray  # (N, 2, h/s, w/s) uint8: object, core depth, times 255 (s: scale)
     votes: np.ndarray  # (N, 2, h/s, w/s) float16: offsets to the centre, output pixels
     classes: np.ndarray  # (N, h/s, w/s) uint8: 1 + the class index of the item there, or 0
-    # (N, h, w) uint8: the clean height's steps (``segment.steps_by_axis``) across the image
+    # (N, h, w) uint8: the clean height's steps (``heights.steps_by_axis``) across the image
     # (bit 0) and down it (bit 1), found once per scene for the crops (``train_seg``)
     steps: np.ndarray
 
@@ -70,20 +70,20 @@ class SegSet:
                         for f in fields(SegSet)))
 
 
-def seg_sample(frame: Frame, classes: list[int], scale: int = segment.SCALE_OUT
+def seg_sample(frame: Frame, classes: list[int], scale: int = segnet.SCALE_OUT
                ) -> tuple[np.ndarray, ...]:
     """One scene's inputs and targets; ``classes[k - 1]`` is the class index of the
     frame's instance k."""
-    height = segment.height_map(frame.depth, frame.K)
+    height = heights.height_map(frame.depth, frame.K)
     h, w = frame.rgb.shape[:2]
     h, w = h - h % 16, w - w % 16  # as the network's input is cropped
     channel = np.zeros((h, w), np.float32) if height is None else \
-        segment.height_channel(height[:h, :w])
+        heights.height_channel(height[:h, :w])
     target = np.clip(segment.targets(frame.instances, scale) * 255 + 0.5, 0, 255).astype(np.uint8)
     votes = segment.centre_offsets(frame.instances, scale).astype(np.float16)
     kinds = segment.class_targets(frame.instances, np.asarray(classes), scale)
     stored = channel.astype(np.float16)  # the steps of the height as the crops will have it
-    across, down = segment.steps_by_axis(stored)
+    across, down = heights.steps_by_axis(stored)
     steps = (across > 0).astype(np.uint8) | ((down > 0).astype(np.uint8) << 1)
     return (frame.rgb[:h, :w].copy(), stored, height is not None, target, votes, kinds, steps)
 

@@ -27,7 +27,7 @@ import torch
 from torch import nn
 
 from lesample.core.catalogue import default_catalogue
-from lesample.detector import data, scenes, segment
+from lesample.detector import data, scenes, segnet
 from lesample.detector.crops import crops
 from lesample.detector.inputs import Capture
 from lesample.detector.model import find_instances
@@ -55,23 +55,23 @@ class TrainConfig:
     seg_batch: int = 16
     seg_crop: int = 224  # the segmenter trains on square crops of the image, pixels
     seg_lr: float = 4e-3
-    seg_scale: int = segment.SCALE_OUT  # image pixels per pixel of the segmenter's maps
+    seg_scale: int = segnet.SCALE_OUT  # image pixels per pixel of the segmenter's maps
     # the segmenter also maps each pixel's class (``train-detector --class-maps``; off in the
     # shipped weights: it trains in about 24 minutes here against the 20 of the target)
     seg_class_maps: bool = False
     # the classifier's "no item" class, from what the trained segmenter finds in the
     # training and validation renders that is no item (``mine_no_items``; ``train-detector
-    # --no-item``, off in the shipped weights: docs/perception.md, "No item")
+    # --no-item``, off in the shipped weights: docs/perception-log.md, "No item")
     not_an_item: bool = False
 
 
 def precision_note(shipped: dict, native: bool | None = None) -> str | None:
     """What to tell someone about to train here whose segmenter will train in another
     precision than the shipped weights' (``shipped``: their metadata; ``native``: whether
-    this CPU has native bfloat16, ``segment.native_bf16()`` by default), or None."""
-    native = segment.native_bf16() if native is None else native
-    here = segment.BF16 if native else segment.FLOAT32
-    there = segment.trained_precision(shipped)
+    this CPU has native bfloat16, ``segnet.native_bf16()`` by default), or None."""
+    native = segnet.native_bf16() if native is None else native
+    here = segnet.BF16 if native else segnet.FLOAT32
+    there = segnet.trained_precision(shipped)
     if here == there:
         return None
     slower = "" if native else ", slower (the defaults: 19 to 27 minutes on 2 cores, not 17)"
@@ -105,7 +105,7 @@ def _dataset(cut: list[tuple]) -> data.Dataset:
 
 
 def render(split: str, n_scenes: int, seed: int, workers: int, seg_scenes: int = 0,
-           seg_scale: int = segment.SCALE_OUT):
+           seg_scale: int = segnet.SCALE_OUT):
     """The crops of ``n_scenes`` scenes of ``split`` and the segmenter's set of the first
     ``seg_scenes`` of them (None when 0)."""
     jobs = [(split, s, min(CHUNK, n_scenes - s), seed, max(0, min(CHUNK, seg_scenes - s)),

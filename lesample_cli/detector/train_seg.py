@@ -22,8 +22,9 @@ import torch
 from torch import nn
 
 from lesample.detector.scenes import SegSet
-from lesample.detector.segment import (BF16, FLOAT32, IN_CHANNELS, SegNet, Segmenter,
-                                       native_bf16, steps_along_rows, vote_norm)
+from lesample.detector.heights import steps_along_rows
+from lesample.detector.segment import Segmenter, vote_norm
+from lesample.detector.segnet import BF16, FLOAT32, IN_CHANNELS, SegNet, native_bf16
 
 NO_DEPTH = 0.4  # share of the samples trained without depth
 VOTE_WEIGHT = 0.25  # of the votes' loss (Huber, on object pixels) beside the maps' BCE
