@@ -356,13 +356,11 @@ class Segmenter:
             self.fast = self.fast.to(memory_format=torch.channels_last)
 
     @torch.no_grad()
-    def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> "Maps":
-        """Object and core probabilities, the votes and the class maps' probabilities (for
-        a network that has them) at the network's output scale, and the object map at full
-        resolution (bilinear), for the image's area that is a multiple of 16 pixels. One
-        image runs on one thread (faster than two on a shared machine)."""
+    def logits(self, rgb: np.ndarray, height: np.ndarray | None) -> torch.Tensor:
+        """The network's (1, outputs, H/s, W/s) logits for the image's area that is a
+        multiple of 16 pixels, averaged with the mirror image's. One image runs on one
+        thread (faster than two on a shared machine)."""
         x = torch.from_numpy(net_input(rgb, height, self.net.inputs))[None]
-        voting = self.net.outputs >= 4  # weights from before the votes have 2 outputs
         layout = torch.channels_last if self.bf16 else torch.contiguous_format
         threads = torch.get_num_threads()
         torch.set_num_threads(1)
@@ -371,27 +369,41 @@ class Segmenter:
                 out = self.fast(x.contiguous(memory_format=layout)).float()
                 if self.mirror:  # one pass each: faster here than a batch of two
                     mirrored = self.fast(x.flip(3).contiguous(memory_format=layout)).float().flip(3)
-                    if voting:
+                    if self.net.outputs >= 4:  # weights from before the votes have 2 outputs
                         mirrored[:, 3].neg_()  # a vote to the left, seen mirrored
                     out = (out + mirrored) / 2
         finally:
             torch.set_num_threads(threads)
-        prob = torch.sigmoid(out[:, :2])
-        h, w = rgb.shape[:2]
-        hc, wc = h - h % 16, w - w % 16
-        full = nn.functional.interpolate(out[:, :1], size=(hc, wc), mode="bilinear",
-                                         align_corners=False)
-        obj_full = np.zeros((h, w), bool)
-        obj_full[:hc, :wc] = (full[0, 0] > 0).numpy()
-        scale = self.net.scale
-        votes = (out[0, 2:4] * vote_norm(scale)).numpy() if voting else None
-        classes = torch.softmax(out[0, 4:], 0).numpy() if self.net.outputs > 4 else None
-        return Maps(prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full, votes, scale, classes)
+        return out
+
+    def maps(self, rgb: np.ndarray, height: np.ndarray | None) -> "Maps":
+        """Object and core probabilities, the votes and the class maps' probabilities (for
+        a network that has them) at the network's output scale, and the object map at full
+        resolution (bilinear)."""
+        return maps_from_logits(self.logits(rgb, height), rgb.shape[:2], self.net.scale)
 
     def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:
         m = self.maps(rgb, height)
         return instances_from_maps(m.obj, m.core, rgb.shape[:2], m.obj_full, m.scale,
                                    votes=m.votes, classes=m.classes)
+
+
+def maps_from_logits(out: torch.Tensor, shape: tuple[int, int], scale: int) -> "Maps":
+    """``Maps`` from a network's (1, outputs, h, w) logits over an image of ``shape``:
+    object and core probabilities, the votes (with 4 outputs or more) in output pixels, the
+    class maps' probabilities (beyond 4), and the object map carried to full resolution
+    (bilinear; False on the rows and columns past a multiple of 16)."""
+    prob = torch.sigmoid(out[:, :2])
+    h, w = shape
+    hc, wc = h - h % 16, w - w % 16
+    full = nn.functional.interpolate(out[:, :1], size=(hc, wc), mode="bilinear",
+                                     align_corners=False)
+    obj_full = np.zeros((h, w), bool)
+    obj_full[:hc, :wc] = (full[0, 0] > 0).numpy()
+    outputs = out.shape[1]
+    votes = (out[0, 2:4] * vote_norm(scale)).numpy() if outputs >= 4 else None
+    classes = torch.softmax(out[0, 4:], 0).numpy() if outputs > 4 else None
+    return Maps(prob[0, 0].numpy(), prob[0, 1].numpy(), obj_full, votes, scale, classes)
 
 
 class Maps(NamedTuple):
