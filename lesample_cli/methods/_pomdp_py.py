@@ -7,9 +7,15 @@ Imported only when a POMCP-ER decision runs: pomdp-py pulls in scipy, which load
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import pomdp_py
 
 from lesample.domains.grocery.pomdp import PackingModel
+
+if TYPE_CHECKING:
+    from lesample.domains.grocery import Action
+    from lesample.domains.grocery.pomdp import PackingState
 
 
 class _State(pomdp_py.State):
