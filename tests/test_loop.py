@@ -209,8 +209,9 @@ def _run_episode(world, detector, catalogue, name: str):
 def test_a_failure_the_belief_cannot_explain_makes_the_robot_look_around(catalogue):
     """The pudding box on the big can shows only from a stance aside: the robot, which never
     saw it, tries to pick the can, fails ("o2 rests on o1"), and looks from its lookouts
-    before replanning; the box joins the belief and everything is packed. A world without
-    lookouts fails the same way twice and stops."""
+    before replanning; the box joins the belief as seen and everything is packed. A world
+    without lookouts has nowhere to look: the box the pick met joins the belief unseen, its
+    class unknown, and is lifted first; without that it would fail the same way twice."""
     from lesample.sim.stance import HOME, Stance
     from lesample.sim.symbolic import SymbolicWorld
     from lesample.sim.synthetic import SyntheticDetector
@@ -227,16 +228,51 @@ def test_a_failure_the_belief_cannot_explain_makes_the_robot_look_around(catalog
             return [d for d in super().detect(world) if d.id != "o2" or world.stance == aside]
 
     standing = _run_episode(StandingWorld(scene), Hidden(catalogue), catalogue, "ffreplan")
-    assert not standing.success
-    assert standing.stop_reason == \
-        "stuck: the same action failed the same way twice ((pick o1): o2 rests on o1)"
+    assert standing.success and standing.items_packed == 8
+    failed = [s for s in standing.trace if s.get("failure") == "o2 rests on o1"]
+    assert len(failed) == 1 and failed[0]["felt"] == ["o2"]
+    actions = [s["action"] for s in standing.trace if "action" in s]
+    assert actions.index("(unstack o2 o1)") < actions.index("(pick o1)", 1)  # lifted off first
+    lifted = next(s for s in standing.trace if s.get("action") == "(unstack o2 o1)")
+    assert lifted["observed"] == "pudding_box"  # Validate names what was never seen
     result = _run_episode(_with_lookouts(StandingWorld)(scene), Hidden(catalogue), catalogue,
                           "ffreplan")
     assert result.success and result.items_packed == 8
     steps = result.trace
     failed = next(k for k, s in enumerate(steps) if s.get("failure") == "o2 rests on o1")
+    assert "felt" not in steps[failed]  # a look showed it: it joined as seen
     looks = [s for s in steps[failed + 1:] if "look" in s]
     assert looks and looks[0]["found"] == ["o2"] and looks[0]["look"] == [0.0, -0.2, 0.0]
+
+
+def test_a_failure_after_a_look_that_changed_the_belief_is_no_repeat(catalogue):
+    """The look that the failed pick prompts finds the pudding box but puts it on the table
+    (a detector's wrong support); the pick of the can fails again the same way, and the
+    world's answer, now about an object the belief holds, sets the box on the can. That
+    belief is new, so the robot replans (lifting the box first) instead of stopping as if
+    nothing had changed."""
+    from dataclasses import replace
+
+    from lesample.sim.stance import HOME, Stance
+    from lesample.sim.symbolic import SymbolicWorld
+    from lesample.sim.synthetic import SyntheticDetector
+
+    scene = load_scene("s1")
+    aside = Stance(0.0, -0.2, 0.0)
+
+    class StandingWorld(SymbolicWorld):
+        stance = HOME
+
+    class Misplaced(SyntheticDetector):
+        def detect(self, world):
+            return [replace(d, support="table") if d.id == "o2" else d
+                    for d in super().detect(world) if d.id != "o2" or world.stance == aside]
+
+    result = _run_episode(_with_lookouts(StandingWorld)(scene), Misplaced(catalogue),
+                          catalogue, "ffreplan")
+    failures = [s for s in result.trace if s.get("failure") == "o2 rests on o1"]
+    assert len(failures) == 2 and "felt" not in failures[0]  # the look found it
+    assert result.success and result.items_packed == 8, result.stop_reason
 
 
 def test_last_looks_find_what_the_robot_walked_away_from(catalogue):

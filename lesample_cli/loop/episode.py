@@ -23,7 +23,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from typing import Any, Callable
 
-from lesample.core.belief import Belief
+from lesample.core.belief import Belief, ObjectBelief
 from lesample.core.catalogue import Catalogue
 from lesample.core.planner import Deadline
 from lesample.errors import NoPlanError, PlannerTimeout, UnsolvableError
@@ -107,6 +107,14 @@ def _visible(graph: SceneGraph, known: set[str]) -> SceneGraph:
                       graph.box_slots)
 
 
+def _resting_on(obj: str, obs: Observation, known: set[str]) -> list[str]:
+    """Objects the belief does not know of that the world's answer to a failed pick of
+    ``obj`` shows resting on it: what the gripper met instead of ``obj``."""
+    if obs.graph is None:
+        return []
+    return sorted(o for o, s in obs.graph.support.items() if s == obj and o not in known)
+
+
 def _elsewhere(action, obs: Observation) -> bool:
     """Whether a successful place put the object somewhere other than the action said
     (the physical world's answer to a blocked slot or top)."""
@@ -137,9 +145,13 @@ class Episode:
         self.max_failures = max_failures  # failed actions in a row before giving up
         self._failures_in_row = 0
         self._last_failure = ""
-        self._failed: set[tuple[str, str, str]] = set()  # (action, failure, world's graph)
+        # (action, failure, world's graph, belief's graph, belief's objects)
+        self._failed: set[tuple] = set()
         self._repeated = False
         self._unexplained = False  # the last action, a pick, failed on an object held clear
+        # the last failed pick's object, those never seen that it met resting on it, and
+        # the pick's step in the trace
+        self._felt: tuple[str, list[str], dict] = ("", [], {})
         self._visits: dict[tuple, int] = {}  # beliefs after successful actions, how often
         self._returns = 0  # the most visits of one of them
         self.emit: Event = on_event or (lambda kind, data: None)
@@ -240,8 +252,8 @@ class Episode:
             belief = self.perceive(belief)
             if self._unexplained and set(belief.ids()) == known:
                 # nothing the robot knows says why the pick failed: look from elsewhere
-                # before replanning
-                again = self._look_around(belief)
+                # before replanning; if no look shows it, what the pick met joins unseen
+                again = self._look_around(belief) or self._join_felt(belief)
                 if again is not None:
                     belief, self._repeated = again, False  # it knows more: it may not repeat
             r.items_total = max(r.items_total, len(belief.objects))
@@ -281,6 +293,21 @@ class Episode:
             if found:
                 return after
         return None
+
+    def _join_felt(self, belief: Belief) -> Belief | None:
+        """The objects the failed pick met resting on its object, which no look has shown
+        (the detector merged them into it, say), join the belief there, their class
+        unknown: every class alike. The next plan lifts them first, and Validate names them
+        in the hand. None when there are none."""
+        under, met, step = self._felt
+        if not met:
+            return None
+        uniform = tuple(1.0 / len(belief.classes) for _ in belief.classes)
+        for obj in met:
+            belief = belief.with_object(ObjectBelief(obj, uniform), under)
+        step["felt"] = list(met)
+        self.emit("joined", {"objects": list(met)})
+        return belief
 
     def _decide(self, belief: Belief):
         """The method's decision, within what is left of the timeout; None when it failed:
@@ -331,9 +358,14 @@ class Episode:
                 # a pick that failed although the belief, observation included, holds the
                 # object clear: something it never saw may rest on it
                 self._unexplained = action.is_pick and belief.graph.is_clear(action.obj)
+                self._felt = (action.obj, _resting_on(action.obj, obs, set(belief.ids()))
+                              if self._unexplained else [], step)
                 self._last_failure = f"{action}: {obs.failure}"
                 self.refused.update(obs.refused)
-                key = (str(action), str(obs.failure), repr(obs.graph))
+                # the world's answer and what the robot now believes of it: an object that
+                # joined the belief since (a look found it) is a change, and the plan may differ
+                key = (str(action), str(obs.failure), repr(obs.graph),
+                       tuple(sorted(belief.graph.support.items())), belief.ids())
                 self._repeated = key in self._failed  # nothing changed: it would fail again
                 self._failed.add(key)
                 r.failed_actions += 1
