@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 
 import numpy as np
 
@@ -54,12 +55,10 @@ class Averaged:
         self.scale = scales.pop()
 
     def segment(self, rgb: np.ndarray, height: np.ndarray | None):
-        from lesample.detector.segment import instances_from_maps, maps_from_logits
+        from lesample.detector.segment import decode, maps_from_logits
 
         mean = sum(s.logits(rgb, height) for s in self.segmenters) / len(self.segmenters)
-        m = maps_from_logits(mean, rgb.shape[:2], self.scale)
-        return instances_from_maps(m.obj, m.core, rgb.shape[:2], m.obj_full, m.scale,
-                                   votes=m.votes, classes=m.classes)
+        return decode(maps_from_logits(mean, rgb.shape[:2], self.scale), rgb.shape[:2])
 
 
 def _resampled(a: np.ndarray, size: tuple[int, int]) -> np.ndarray:
@@ -88,13 +87,14 @@ def score(detector, scenes: list) -> dict:
 
 
 def factors(text: str) -> list[float]:
-    """An argparse type: comma-separated enlargements, each a number above 0."""
+    """An argparse type: comma-separated enlargements, each a finite number above 0."""
     try:
         out = [float(z) for z in text.split(",") if z]
     except ValueError:
         out = []
-    if not out or min(out) <= 0:
-        raise argparse.ArgumentTypeError(f"expected numbers above 0, comma-separated, got {text!r}")
+    if not out or not all(math.isfinite(z) and z > 0 for z in out):
+        raise argparse.ArgumentTypeError(
+            f"expected finite numbers above 0, comma-separated, got {text!r}")
     return out
 
 

@@ -29,7 +29,12 @@ class Crop:
 
 
 def min_pixels(frame: Frame) -> int:
-    return max(8, int(MIN_PIXELS_FRACTION * frame.instances.size))
+    return min_area(frame.instances.size)
+
+
+def min_area(image_pixels: int) -> int:
+    """The fewest pixels an instance has to be seen with, in an image of ``image_pixels``."""
+    return max(8, int(MIN_PIXELS_FRACTION * image_pixels))
 
 
 def _resize(patch: np.ndarray) -> np.ndarray:

@@ -24,7 +24,7 @@ import numpy as np
 from lesample.core.catalogue import Catalogue, default_catalogue
 from lesample.detector import camera, geometry, heights, segment
 from lesample.detector.camera import Frame
-from lesample.detector.crops import MIN_PIXELS_FRACTION, crops
+from lesample.detector.crops import crops, min_area
 from lesample.detector.inputs import Capture
 from lesample.detector.net import load_classifier
 from lesample.errors import FormatError
@@ -134,9 +134,9 @@ def find_instances(segmenter: segment.Segmenter, shot: Capture, use_depth: bool 
 
 
 def _drop_small(found: np.ndarray) -> np.ndarray:
-    """Instances of at least ``crops.min_pixels``, renumbered 1 .. n in order of first pixel."""
+    """Instances of at least ``min_area`` pixels, renumbered 1 .. n in order of first pixel."""
     counts = np.bincount(found.ravel())
-    keep = counts >= max(8, int(MIN_PIXELS_FRACTION * found.size))
+    keep = counts >= min_area(found.size)
     keep[0] = False
     remap = np.zeros(len(counts), np.int32)
     remap[keep] = np.arange(1, int(keep.sum()) + 1)

@@ -383,9 +383,13 @@ class Segmenter:
         return maps_from_logits(self.logits(rgb, height), rgb.shape[:2], self.net.scale)
 
     def segment(self, rgb: np.ndarray, height: np.ndarray | None) -> Segmentation:
-        m = self.maps(rgb, height)
-        return instances_from_maps(m.obj, m.core, rgb.shape[:2], m.obj_full, m.scale,
-                                   votes=m.votes, classes=m.classes)
+        return decode(self.maps(rgb, height), rgb.shape[:2])
+
+
+def decode(m: "Maps", shape: tuple[int, int]) -> Segmentation:
+    """The instances of an image of ``shape`` from its maps (``instances_from_maps``)."""
+    return instances_from_maps(m.obj, m.core, shape, m.obj_full, m.scale, votes=m.votes,
+                               classes=m.classes)
 
 
 def maps_from_logits(out: torch.Tensor, shape: tuple[int, int], scale: int) -> "Maps":
