@@ -109,7 +109,7 @@ def test_ray_backend_runs_two_episodes_locally():
 
 
 @pytest.mark.parametrize("script, output", [("physical_20.py", "dir"), ("detector_ceiling.py", "dir"),
-                                            ("scale.py", "file")])
+                                            ("scale.py", "file"), ("segmenter_step.py", "dir")])
 def test_a_benchmark_script_given_a_bad_output_says_so_in_one_line(tmp_path, script, output):
     """The benchmarks run as the CLI does: a folder where a file goes (or the other way
     round) is one line and exit 30, before any work and without a traceback."""
@@ -122,3 +122,23 @@ def test_a_benchmark_script_given_a_bad_output_says_so_in_one_line(tmp_path, scr
     assert done.returncode == 30, done.stderr
     assert last.startswith("lesample: error: ") and str(target) in last
     assert "Traceback" not in done.stderr
+
+
+def test_the_segmenter_step_benchmark_times_and_profiles_a_training_step(tmp_path):
+    """bench/segmenter_step.py: one real training step timed and one profiled, its
+    operators' shares adding up to the whole, the convolutions among them."""
+    from lesample.detector.segnet import BF16, FLOAT32, native_bf16
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    out = tmp_path / "step.json"
+    done = subprocess.run([sys.executable, os.path.join(root, "bench", "segmenter_step.py"),
+                           "--steps", "1", "--width", "4", "-o", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    result = json.loads(out.read_text())
+    assert result["precision"] == (BF16 if native_bf16() else FLOAT32)
+    assert result["width"] == 4 and result["step_ms_median"] > 0
+    shares = result["shares_of_profiled_time"]
+    assert abs(sum(shares.values()) - 1) < 0.01
+    assert shares["convolution backward"] > 0 and shares["convolution forward"] > 0
+    assert "a step" in done.stdout and "convolution backward" in done.stdout

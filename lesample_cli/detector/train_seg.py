@@ -156,6 +156,19 @@ def seg_loss(out: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     return loss
 
 
+def train_step(net: SegNet, opt: torch.optim.Optimizer, x: torch.Tensor, y: torch.Tensor,
+               bf16: bool) -> torch.Tensor:
+    """One optimiser step on a batch (the forward pass in bfloat16 autocast when ``bf16``);
+    the loss."""
+    with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+        out = net(x)
+    loss = seg_loss(out.float(), y)
+    opt.zero_grad()
+    loss.backward()
+    opt.step()
+    return loss
+
+
 def train_segmenter(data: SegSet, cfg, log: Callable[[str], None] = print,
                     classes: int = 0) -> Segmenter:
     """A trained segmenter; with ``classes`` > 0 it also maps each pixel's class."""
@@ -179,13 +192,7 @@ def _train(data: SegSet, cfg, log: Callable[[str], None], classes: int) -> Segme
     tick, running = time.perf_counter(), 0.0
     net.train()
     for step in range(cfg.seg_steps):
-        x, y = _batch(data, cfg, gen, bank)
-        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
-            out = net(x)
-        loss = seg_loss(out.float(), y)
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
+        loss = train_step(net, opt, *_batch(data, cfg, gen, bank), bf16)
         sched.step()
         running += loss.item()
         if (step + 1) % max(1, cfg.seg_steps // 10) == 0:
