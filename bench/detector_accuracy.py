@@ -45,7 +45,8 @@ def _headline(s: dict) -> dict:
     keys = ("true_instances", "detection_precision", "detection_recall", "detection_f1",
             "top1_accuracy", "ece_top1", "supports_right", "supports_right_when_support_found",
             "ms_per_image_median", "ms_per_image_p90", "items_per_scene_mean")
-    return {k: s.get(k) for k in keys}
+    apart = s.get("detection_lower_items_apart") or {}
+    return {**{k: s.get(k) for k in keys}, "f1_lower_items_apart": apart.get("f1")}
 
 
 def main() -> None:

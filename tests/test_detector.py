@@ -655,6 +655,20 @@ def test_recall_is_reported_apart_for_the_lower_items_of_stacks():
     assert (s["supports_right"], s["supports_right_when_support_found"]) == (0.5, round(2 / 3, 4))
 
 
+def test_detection_is_also_scored_with_the_lower_items_of_stacks_apart():
+    """Without the items under another: a find matched to one is neither right nor wrong,
+    an unmatched find still counts against precision."""
+    from lesample.detector.metrics import Tally
+
+    tally = Tally(("a", "b"))
+    probs = np.array([[0.9, 0.1], [0.2, 0.8], [0.6, 0.4]])
+    # true 0 and 2 have items on them; find 0 is true 1, find 1 true 2, find 2 matches nothing
+    tally.add(probs, [0, 1, 0, 1], [(0, 1), (1, 2)], under=[True, False, True, False])
+    apart = tally.summary()["detection_lower_items_apart"]
+    assert apart == {"true": 2, "found": 2, "precision": 0.5, "recall": 0.5, "f1": 0.5}
+    assert Tally(("a",)).summary()["detection_lower_items_apart"] == {}
+
+
 def test_the_table_plane_is_fitted_from_depth_alone():
     from lesample.detector import heights
 

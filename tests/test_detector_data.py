@@ -105,6 +105,8 @@ def test_evaluate_renders_writes_the_scores(tmp_path):
     assert 0 <= summary["supports_with_support_unfound"] <= summary["supports_checked"]
     assert summary["supports_right_when_support_found"] >= summary["supports_right"]
     assert "recall by stacking" in result.output
+    apart = summary["detection_lower_items_apart"]
+    assert apart["true"] == stacking["rest"]["true"] and "without the items under" in result.output
 
 
 def test_your_own_images_keep_the_no_item_output_of_the_base_weights(voc, tmp_path, catalogue):

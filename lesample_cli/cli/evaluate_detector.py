@@ -93,6 +93,11 @@ def table(s: dict) -> str:
         lines.append("recall by stacking: " + ", ".join(
             f"{key.replace('_', ' ')} {_f(b['recall'])} of {b['true']}"
             for key, b in s["recall_by_stacking"].items()))
+    apart = s.get("detection_lower_items_apart")
+    if apart:
+        lines.append(f"without the items under another (ignored, as are finds matched to them): "
+                     f"precision {_f(apart['precision'])}, recall {_f(apart['recall'])}, "
+                     f"F1 {_f(apart['f1'])} of {apart['true']}")
     return "\n".join(lines)
 
 

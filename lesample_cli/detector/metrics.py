@@ -145,7 +145,8 @@ class Tally:
             "confusion_axes": list(self.classes) + ["(none)"],
             "reliability": reliability(conf, correct) if len(y) else [],
             "recall_by_visible_pixels": self.recall_by_size(),
-            "recall_by_stacking": self.recall_by_stacking()}
+            "recall_by_stacking": self.recall_by_stacking(),
+            "detection_lower_items_apart": self.lower_items_apart()}
 
     def recall_by_size(self) -> list[dict]:
         """Detection recall of the true instances by how many of their pixels are seen."""
@@ -171,6 +172,21 @@ class Tally:
             if hits:
                 out[key] = {"true": len(hits), "recall": _ratio(sum(hits), len(hits))}
         return out
+
+
+    def lower_items_apart(self) -> dict:
+        """Detection scored without the items that have another item on them: they are not
+        true instances to find, and a find matched to one is neither right nor wrong (as a
+        detection in one of COCO's ignored regions). Every other unmatched find still counts
+        against precision, a piece of such an item that matched nothing included. Empty
+        where the images did not say which items are under another."""
+        if not self.under or len(self.under) != len(self.true_class) + len(self.missed):
+            return {}
+        tp = sum(f for u, f in self.under if not u)
+        fn = sum(not f for u, f in self.under if not u)
+        fp = len(self.spurious)
+        return {"true": tp + fn, "found": tp + fp, "precision": _ratio(tp, tp + fp),
+                "recall": _ratio(tp, tp + fn), "f1": _ratio(2 * tp, 2 * tp + fp + fn)}
 
 
 def _ratio(a: int, b: int) -> float | None:
