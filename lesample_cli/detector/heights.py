@@ -122,30 +122,22 @@ MIN_FACE = 60  # pixels of a face that counts ...
 MIN_FACE_SHARE = 0.08  # ... and this share of its instance
 
 
-def split_levels(instances: np.ndarray, height: np.ndarray) -> np.ndarray:
-    """Each instance whose horizontal faces (pixels where the height barely changes) form
-    separate regions at clearly different heights is split, every pixel joining its nearest
-    face: a box lying on another of its colour, which the network may see as one."""
+def split_levels(instances: np.ndarray, height: np.ndarray,
+                 flat: np.ndarray | None = None) -> np.ndarray:
+    """Each instance whose horizontal faces (pixels where the height barely changes:
+    ``flat``, ``flat_pixels`` when not given) form separate regions at clearly different
+    heights is split, every pixel joining its nearest face: a box lying on another of its
+    colour, which the network may see as one."""
     from scipy import ndimage
 
-    gv = np.zeros_like(height)
-    gu = np.zeros_like(height)
-    gv[1:-1] = np.abs(height[2:] - height[:-2]) / 2
-    gu[:, 1:-1] = np.abs(height[:, 2:] - height[:, :-2]) / 2
-    flat = np.maximum(gv, gu) < FLAT
+    flat = flat_pixels(height) if flat is None else flat
     out = instances.copy()
     next_label = int(instances.max()) + 1
     for k, box in enumerate(ndimage.find_objects(instances), 1):
         if box is None:
             continue
         mine = instances[box] == k
-        faces, n = ndimage.label(mine & flat[box])
-        if n < 2:
-            continue
-        sizes = np.bincount(faces.ravel())
-        levels = [(float(np.median(height[box][faces == f])), f) for f in range(1, n + 1)
-                  if sizes[f] >= max(MIN_FACE, MIN_FACE_SHARE * mine.sum())]
-        groups = _height_groups(levels)
+        faces, groups = face_levels(mine, height[box], flat[box])
         if len(groups) < 2:
             continue
         seeds = np.zeros(mine.shape, np.int32)
@@ -158,6 +150,32 @@ def split_levels(instances: np.ndarray, height: np.ndarray) -> np.ndarray:
             region[mine & (nearest == g)] = next_label
             next_label += 1
     return out
+
+
+def flat_pixels(height: np.ndarray) -> np.ndarray:
+    """Where the height barely changes between a pixel's neighbours (``FLAT``): the pixels
+    of horizontal faces."""
+    gv = np.zeros_like(height)
+    gu = np.zeros_like(height)
+    gv[1:-1] = np.abs(height[2:] - height[:-2]) / 2
+    gu[:, 1:-1] = np.abs(height[:, 2:] - height[:, :-2]) / 2
+    return np.maximum(gv, gu) < FLAT
+
+
+def face_levels(mine: np.ndarray, height: np.ndarray,
+                flat: np.ndarray) -> tuple[np.ndarray, list[list[int]]]:
+    """The horizontal faces of the instance ``mine`` (labelled, over the same window as
+    ``height`` and ``flat``) and those large enough to count, grouped by height: one group
+    per level, lowest first."""
+    from scipy import ndimage
+
+    faces, n = ndimage.label(mine & flat)
+    if n < 2:
+        return faces, [[1]] if n else []
+    sizes = np.bincount(faces.ravel())
+    levels = [(float(np.median(height[faces == f])), f) for f in range(1, n + 1)
+              if sizes[f] >= max(MIN_FACE, MIN_FACE_SHARE * mine.sum())]
+    return faces, _height_groups(levels)
 
 
 def _height_groups(levels: list[tuple[float, int]]) -> list[list[int]]:

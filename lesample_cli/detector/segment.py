@@ -100,7 +100,7 @@ def vote_norm(scale: int) -> float:
 
 # --- training targets ----------------------------------------------------------------------
 
-def _sampled(instances: np.ndarray, scale: int) -> np.ndarray:
+def sampled(instances: np.ndarray, scale: int) -> np.ndarray:
     """The instance label at the centre of each output pixel."""
     h, w = instances.shape
     h, w = h - h % 16, w - w % 16
@@ -112,7 +112,7 @@ def targets(instances: np.ndarray, scale: int = SCALE_OUT) -> np.ndarray:
     depth (the network's are at ``SCALE_OUT``)."""
     from scipy import ndimage
 
-    lab = _sampled(instances, scale)
+    lab = sampled(instances, scale)
     out = np.zeros((2,) + lab.shape, np.float32)
     out[0] = lab > 0
     # a pixel's distance to the nearest pixel of another label (its own instance's border)
@@ -135,14 +135,14 @@ def class_targets(instances: np.ndarray, classes: np.ndarray, scale: int = SCALE
     """(H/scale, W/scale) uint8: 1 + the class index of the item at each output pixel (the
     class of instance k is ``classes[k - 1]``), 0 off the items."""
     table = np.concatenate([[0], np.asarray(classes, np.int64) + 1]).astype(np.uint8)
-    return table[_sampled(instances, scale)]
+    return table[sampled(instances, scale)]
 
 
 def centre_offsets(instances: np.ndarray, scale: int = SCALE_OUT) -> np.ndarray:
     """(2, H/scale, W/scale) float32: from each object pixel to the centroid of its instance's
     visible pixels (rows, columns; output pixels), 0 off the objects. Every piece of an item
     that something in front cuts apart points at the same place: its vote for the item."""
-    lab = _sampled(instances, scale)
+    lab = sampled(instances, scale)
     n = int(lab.max())
     rows, cols = np.mgrid[:lab.shape[0], :lab.shape[1]].astype(np.float64)
     count = np.maximum(np.bincount(lab.ravel(), minlength=n + 1), 1)
@@ -159,6 +159,9 @@ def centre_offsets(instances: np.ndarray, scale: int = SCALE_OUT) -> np.ndarray:
 class Segmentation:
     instances: np.ndarray  # (H, W) int32, 0 background, k > 0 the k-th found instance
     count: int
+    # the network's votes (``Maps.votes``: output pixels, at ``scale``), when it gives them
+    votes: np.ndarray | None = None
+    scale: int = SCALE_OUT
 
 
 def instances_from_maps(obj: np.ndarray, core: np.ndarray, shape: tuple[int, int],
@@ -387,9 +390,11 @@ class Segmenter:
 
 
 def decode(m: "Maps", shape: tuple[int, int]) -> Segmentation:
-    """The instances of an image of ``shape`` from its maps (``instances_from_maps``)."""
-    return instances_from_maps(m.obj, m.core, shape, m.obj_full, m.scale, votes=m.votes,
-                               classes=m.classes)
+    """The instances of an image of ``shape`` from its maps (``instances_from_maps``), with
+    the votes."""
+    found = instances_from_maps(m.obj, m.core, shape, m.obj_full, m.scale, votes=m.votes,
+                                classes=m.classes)
+    return Segmentation(found.instances, found.count, m.votes, m.scale)
 
 
 def maps_from_logits(out: torch.Tensor, shape: tuple[int, int], scale: int) -> "Maps":
