@@ -170,8 +170,6 @@ def face_levels(mine: np.ndarray, height: np.ndarray,
     from scipy import ndimage
 
     faces, n = ndimage.label(mine & flat)
-    if n < 2:
-        return faces, [[1]] if n else []
     sizes = np.bincount(faces.ravel())
     levels = [(float(np.median(height[faces == f])), f) for f in range(1, n + 1)
               if sizes[f] >= max(MIN_FACE, MIN_FACE_SHARE * mine.sum())]

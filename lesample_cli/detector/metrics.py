@@ -173,7 +173,6 @@ class Tally:
                 out[key] = {"true": len(hits), "recall": _ratio(sum(hits), len(hits))}
         return out
 
-
     def lower_items_apart(self) -> dict:
         """Detection scored without the items that have another item on them: they are not
         true instances to find, and a find matched to one is neither right nor wrong (as a

@@ -90,8 +90,7 @@ class ImageDetector:
         cuts = crops(frame)
         if not cuts:
             return []
-        probs, none = self.classifier.scores(np.stack([c.patch for c in cuts]),
-                                             np.stack([c.features for c in cuts]))
+        probs, none = _scores(self.classifier, cuts)
         kept = [(c, row) for c, row, p in zip(cuts, probs, none) if p < NOT_AN_ITEM]
         index = {name: k for k, name in enumerate(frame.names, 1)}
         seen = [geometry.seen(frame, index[c.name]) for c, _ in kept]
@@ -125,18 +124,15 @@ def find_instances(segmenter: segment.Segmenter, shot: Capture, use_depth: bool 
         if depth is not None else None
     cut = segmenter.segment(shot.rgb, height)
     found = cut.instances
-    flat = heights.flat_pixels(height) if height is not None else None
     if height is not None:
+        flat = heights.flat_pixels(height)
         found = heights.split_levels(found, height, flat)
     found = _drop_small(found)
     if classifier is not None and cut.votes is not None and height is not None:
         seen = _frame(shot, found, tuple(f"d{k}" for k in range(1, int(found.max()) + 1)),
                       depth)
         found = _drop_small(join_alike(seen, cut.votes, cut.scale, height,
-                                       lambda crops: classifier.scores(
-                                           np.stack([c.patch for c in crops]),
-                                           np.stack([c.features for c in crops]))[0],
-                                       flat))
+                                       lambda cuts: _scores(classifier, cuts)[0], flat))
     names, found = _names(found, shot.reference, resting_on)
     return _frame(shot, found, names, depth)
 
@@ -153,6 +149,12 @@ def _frame(shot: Capture, found: np.ndarray, names: tuple[str, ...],
         depth = np.where(np.isfinite(depth), depth, plane).astype(np.float32)
     return Frame(shot.rgb, depth, found, names, shot.K, shot.T_world_cam,
                  measured=measured)
+
+
+def _scores(classifier: Any, cuts: list) -> tuple[np.ndarray, np.ndarray]:
+    """``classifier.scores`` of a list of crops."""
+    return classifier.scores(np.stack([c.patch for c in cuts]),
+                             np.stack([c.features for c in cuts]))
 
 
 def _drop_small(found: np.ndarray) -> np.ndarray:
